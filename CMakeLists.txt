@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.18)
+project(ridesense VERSION 0.1.0 LANGUAGES C CXX)
+
+# ridesense: virtual sensing of vehicle ride (ISA Transactions 172 (2026) 83-104).
+# One CMake target per lib/ folder, lowest layer first (see docs/architecture.md):
+#   math -> vehicle -> multibody -> io -> pipeline -> apps
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(RIDESENSE_BUILD_TESTS "Build the test suite" ON)
+option(RIDESENSE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(RIDESENSE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(RIDESENSE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(Threads REQUIRED)
+
+if(RIDESENSE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(RIDESENSE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# ridesense_add_test(<name> <source> LIBS <targets...>): one gtest executable per *_test.cpp.
+function(ridesense_add_test name source)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  if(NOT RIDESENSE_BUILD_TESTS)
+    return()
+  endif()
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    RIDESENSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    RIDESENSE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "RIDESENSE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+# ridesense_add_tests_in(<folder> LIBS ...): every test/*_test.cpp of a lib folder.
+function(ridesense_add_tests_in folder)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  file(GLOB test_sources CONFIGURE_DEPENDS ${folder}/test/*_test.cpp)
+  foreach(source ${test_sources})
+    get_filename_component(stem ${source} NAME_WE)
+    ridesense_add_test(${stem} ${source} LIBS ${ARG_LIBS})
+  endforeach()
+endfunction()
+
+foreach(layer math vehicle multibody io pipeline)
+  add_subdirectory(lib/${layer})
+endforeach()
+add_subdirectory(apps)
+if(RIDESENSE_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,1 @@
+# apps: one small main per executable

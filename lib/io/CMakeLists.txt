@@ -1,0 +1,11 @@
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT sources)
+  return()  # layer not written yet
+endif()
+add_library(ridesense_io ${sources})
+add_library(ridesense::io ALIAS ridesense_io)
+target_compile_features(ridesense_io PUBLIC cxx_std_17)
+target_link_libraries(ridesense_io
+  PUBLIC ridesense::multibody
+  PRIVATE yaml-cpp HDF5::HDF5)
+ridesense_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR} LIBS ridesense::io yaml-cpp HDF5::HDF5)

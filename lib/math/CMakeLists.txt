@@ -1,0 +1,7 @@
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(ridesense_math ${sources})
+add_library(ridesense::math ALIAS ridesense_math)
+target_include_directories(ridesense_math PUBLIC ${PROJECT_SOURCE_DIR}/lib)
+target_compile_features(ridesense_math PUBLIC cxx_std_17)
+target_link_libraries(ridesense_math PUBLIC Eigen3::Eigen)
+ridesense_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR} LIBS ridesense::math)

@@ -1,0 +1,11 @@
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT sources)
+  return()  # layer not written yet
+endif()
+add_library(ridesense_multibody ${sources})
+add_library(ridesense::multibody ALIAS ridesense_multibody)
+target_compile_features(ridesense_multibody PUBLIC cxx_std_17)
+target_link_libraries(ridesense_multibody
+  PUBLIC ridesense::vehicle
+  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+ridesense_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR} LIBS ridesense::multibody)

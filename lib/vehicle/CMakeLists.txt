@@ -1,0 +1,6 @@
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(ridesense_vehicle ${sources})
+add_library(ridesense::vehicle ALIAS ridesense_vehicle)
+target_compile_features(ridesense_vehicle PUBLIC cxx_std_17)
+target_link_libraries(ridesense_vehicle PUBLIC ridesense::math)
+ridesense_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR} LIBS ridesense::vehicle)

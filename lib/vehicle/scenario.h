@@ -1,0 +1,67 @@
+// Scenarios: the road input under each tyre (paper section 2.2, Fig. 3) and the run settings.
+//
+// Road input: per wheel the height z_r of an equivalent contact point [m] (world frame, z up),
+//   z_r(s) = sign * h * sin(pi (s - s0) / l)   for s0 <= s <= s0 + l, else 0,
+// with sign = +1 for a bump and -1 for a pothole, s the distance travelled by that axle. In time,
+// the front axle reaches the obstacle at t = obstacle_time and the rear axle one design wheelbase
+// later: t_rear = obstacle_time + wheelbase / speed. dz_r/dt is analytic.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace ridesense::vehicle {
+
+enum class ObstacleShape { kFlat, kBump, kPothole };
+/// Which wheels see the obstacle: both (symmetric run), left or right (asymmetric runs).
+enum class ObstacleSide { kBoth, kLeft, kRight };
+
+const char* to_string(ObstacleShape shape);
+const char* to_string(ObstacleSide side);
+
+/// One run of the reference simulation.
+struct Scenario {
+  std::string id;                         ///< readable and stable, e.g. bump_v7.5_h0.10_l1.25_left
+  double speed = 0.0;                     ///< forward speed v_x [m/s]
+  ObstacleShape shape = ObstacleShape::kFlat;
+  double height = 0.0;                    ///< h [m], > 0 (sign from the shape)
+  double length = 0.0;                    ///< l [m], > 0
+  ObstacleSide side = ObstacleSide::kBoth;
+  double obstacle_time = 1.0;             ///< time the front axle reaches the obstacle [s]
+  double duration = 5.0;                  ///< run length [s]
+
+  bool symmetric() const { return side == ObstacleSide::kBoth || shape == ObstacleShape::kFlat; }
+};
+
+/// The paper's readable id: <shape>_v<speed>_h<height>_l<length>_<side>, e.g.
+/// "bump_v7.5_h0.10_l1.25_left", "pothole_v10.0_h0.05_l1.00_both". Flat runs: "flat_v<speed>".
+std::string make_scenario_id(const Scenario& s);
+
+/// Height and rate of the contact point under one wheel.
+struct ContactInput {
+  double height = 0.0;  ///< z_r [m]
+  double rate = 0.0;    ///< dz_r/dt [m/s]
+};
+
+/// Road input of one scenario for a vehicle of the given design wheelbase [m].
+class RoadInput {
+ public:
+  RoadInput(const Scenario& scenario, double wheelbase);
+
+  /// z_r and dz_r/dt under the wheel of `corner` (0..3, FL FR RL RR) at time t [s].
+  ContactInput at(int corner, double t) const;
+
+  /// Times [s] in (0, duration) where dz_r/dt is discontinuous (obstacle entry and exit at each
+  /// axle), sorted: an integrator must stop there rather than step across.
+  std::vector<double> breakpoints() const;
+
+  /// Time the axle of `corner` reaches the obstacle start [s].
+  double arrival_time(int corner) const;
+
+ private:
+  bool wheel_sees_obstacle(int corner) const;
+  Scenario scenario_;
+  double wheelbase_;
+};
+
+}  // namespace ridesense::vehicle

@@ -6,6 +6,6 @@ add_library(ridesense_io ${sources})
 add_library(ridesense::io ALIAS ridesense_io)
 target_compile_features(ridesense_io PUBLIC cxx_std_17)
 target_link_libraries(ridesense_io
-  PUBLIC ridesense::multibody
+  PUBLIC ridesense::vehicle
   PRIVATE yaml-cpp HDF5::HDF5)
 ridesense_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR} LIBS ridesense::io yaml-cpp HDF5::HDF5)

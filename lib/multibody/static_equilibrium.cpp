@@ -1,0 +1,83 @@
+#include "multibody/static_equilibrium.h"
+
+#include <cmath>
+
+#include <Eigen/LU>
+
+namespace ridesense::multibody {
+namespace {
+
+using Vec7 = Eigen::Matrix<double, 7, 1>;
+using Mat7 = Eigen::Matrix<double, 7, 7>;
+const std::array<vehicle::ContactInput, vehicle::kNumCorners> kFlatRoad{};
+
+bool ride_forces(const VehicleModel& model, VehicleData& data, const GenVec& z, Vec7* q) {
+  if (evaluate(model, data, z, GenVec::Zero(), kFlatRoad) != EvaluationStatus::kOk) return false;
+  for (int k = 0; k < 7; ++k) (*q)[k] = data.force_total[kRideCoordinates[k]];
+  return true;
+}
+
+}  // namespace
+
+StaticEquilibrium solve_static_equilibrium(const VehicleModel& model, VehicleData& data,
+                                           const StaticEquilibriumOptions& options) {
+  const vehicle::VehicleParameters& par = model.parameters();
+  StaticEquilibrium result;
+  GenVec z = GenVec::Zero();
+  // Start: tyres just touching, chassis at its design height above the wheel centres.
+  double mean_design_height = 0.0;
+  for (int i = 0; i < vehicle::kNumCorners; ++i) {
+    z[Coord::wheel_z(i)] = par.axle(i).tyre_unloaded_radius;
+    mean_design_height += model.corner(i).design_wheel_height / vehicle::kNumCorners;
+  }
+  z[Coord::kZ] = par.front.tyre_unloaded_radius - mean_design_height;
+  data.reset(model);
+
+  Vec7 q;
+  if (!ride_forces(model, data, z, &q)) return result;
+  double norm = q.cwiseAbs().maxCoeff();
+  for (int it = 0; it < options.max_iterations && norm > options.force_tolerance; ++it) {
+    // Central-difference Jacobian dQ/dz over the ride coordinates.
+    Mat7 jac;
+    const double h = 1e-6;
+    bool ok = true;
+    for (int k = 0; k < 7 && ok; ++k) {
+      GenVec zp = z, zm = z;
+      zp[kRideCoordinates[k]] += h;
+      zm[kRideCoordinates[k]] -= h;
+      Vec7 qp, qm;
+      ok = ride_forces(model, data, zp, &qp) && ride_forces(model, data, zm, &qm);
+      jac.col(k) = (qp - qm) / (2.0 * h);
+    }
+    if (!ok) return result;
+    const Vec7 step = jac.fullPivLu().solve(-q);
+    double lambda = 1.0;
+    bool accepted = false;
+    for (int half = 0; half < 30; ++half) {
+      GenVec trial = z;
+      for (int k = 0; k < 7; ++k) trial[kRideCoordinates[k]] += lambda * step[k];
+      Vec7 qt;
+      if (ride_forces(model, data, trial, &qt) && qt.cwiseAbs().maxCoeff() < norm) {
+        z = trial;
+        q = qt;
+        norm = qt.cwiseAbs().maxCoeff();
+        accepted = true;
+        break;
+      }
+      lambda *= 0.5;
+    }
+    result.iterations = it + 1;
+    if (!accepted) break;
+  }
+  if (!ride_forces(model, data, z, &q)) return result;
+  result.z = z;
+  result.force_residual = data.force_total.cwiseAbs().maxCoeff();
+  result.converged = norm <= options.force_tolerance;
+  result.z_dot.setZero();
+  result.z_dot[Coord::kX] = options.forward_speed;
+  for (int i = 0; i < vehicle::kNumCorners; ++i)
+    result.z_dot[Coord::spin(i)] = options.forward_speed / data.corners[i].loaded_radius;
+  return result;
+}
+
+}  // namespace ridesense::multibody

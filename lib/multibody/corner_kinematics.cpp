@@ -175,23 +175,46 @@ CornerVec corner_acceleration_bias(const CornerGeometry& g, const CornerVec& /*x
 
 PositionSolve solve_corner_position(const CornerGeometry& g, const DrivingVec& p, CornerVec* x,
                                     Eigen::PartialPivLU<CornerJac>* lu, CornerJac* phi_x,
-                                    DrivingJac* phi_p, double residual_tolerance,
+                                    DrivingJac* phi_p, bool reuse_factorization,
+                                    bool refresh_at_solution, double residual_tolerance,
                                     int max_iterations) {
   PositionSolve result;
   CornerVec phi = corner_constraints(g, *x, p);
   double norm = phi.cwiseAbs().maxCoeff();
+  auto finish = [&](bool have_fresh_jacobian) {
+    result.converged = true;
+    result.residual = norm;
+    if (refresh_at_solution && !have_fresh_jacobian) {
+      corner_constraint_jacobians(g, *x, p, phi_x, phi_p);
+      lu->compute(*phi_x);
+    }
+    return result;
+  };
+
+  // Chord iterations with the previous factorisation: cheap when the warm start is close.
+  if (reuse_factorization) {
+    for (int it = 0; it < 8; ++it) {
+      if (norm < residual_tolerance) return finish(false);
+      const CornerVec trial = *x - lu->solve(phi);
+      const CornerVec trial_phi = corner_constraints(g, trial, p);
+      const double trial_norm = trial_phi.cwiseAbs().maxCoeff();
+      ++result.iterations;
+      if (!(trial_norm < 0.5 * norm) && !(trial_norm < residual_tolerance)) break;  // not contracting
+      *x = trial;
+      phi = trial_phi;
+      norm = trial_norm;
+    }
+    if (norm < residual_tolerance) return finish(false);
+  }
+
   for (int it = 0; it <= max_iterations; ++it) {
     corner_constraint_jacobians(g, *x, p, phi_x, phi_p);
     lu->compute(*phi_x);
-    if (norm < residual_tolerance) {
-      result.converged = true;
-      result.iterations = it;
-      result.residual = norm;
-      return result;
-    }
+    if (norm < residual_tolerance) return finish(true);
     if (it == max_iterations) break;
     const CornerVec step = lu->solve(-phi);
     if (!step.allFinite()) break;
+    ++result.iterations;
     // Halving line search: accept the first step that reduces the residual.
     double lambda = 1.0;
     CornerVec trial;
@@ -205,13 +228,8 @@ PositionSolve solve_corner_position(const CornerGeometry& g, const DrivingVec& p
       lambda *= 0.5;
     }
     if (!(trial_norm < norm) && !(trial_norm < residual_tolerance)) {
-      // No decrease: at round-off level the full step is still the best we can do.
-      if (norm < 1e3 * residual_tolerance) {
-        result.converged = true;
-        result.iterations = it;
-        result.residual = norm;
-        return result;
-      }
+      // No decrease: at round-off level the current point is as good as it gets.
+      if (norm < 1e3 * residual_tolerance) return finish(true);
       break;
     }
     *x = trial;
@@ -220,7 +238,6 @@ PositionSolve solve_corner_position(const CornerGeometry& g, const DrivingVec& p
   }
   result.converged = false;
   result.residual = norm;
-  result.iterations = max_iterations;
   return result;
 }
 

@@ -95,12 +95,16 @@ struct PositionSolve {
 };
 
 /// Position problem: Newton iteration on Phi(x, p) = 0 for x, starting from *x (warm start),
-/// to max |dx| < step_tolerance and max |Phi| < residual_tolerance [m]. On success *x holds
-/// the solution and *lu the factorisation of Phi_x there (for the velocity and acceleration
-/// problems). Damped (halving line search on |Phi|) so it survives cold starts.
+/// to max |Phi| < residual_tolerance [m]. If `reuse_factorization`, *lu holds a factorisation of
+/// Phi_x near the solution (the last one) and the first iterations reuse it (chord method);
+/// if they do not contract, full Newton with a halving line search on |Phi| takes over, so cold
+/// starts converge too. On success *x holds the solution; *lu, *phi_x and *phi_p are up to date
+/// at the solution only if `refresh_at_solution` (needed by the velocity and acceleration
+/// problems).
 PositionSolve solve_corner_position(const CornerGeometry& g, const DrivingVec& p, CornerVec* x,
                                     Eigen::PartialPivLU<CornerJac>* lu, CornerJac* phi_x,
-                                    DrivingJac* phi_p, double residual_tolerance = 1e-13,
-                                    int max_iterations = 30);
+                                    DrivingJac* phi_p, bool reuse_factorization = false,
+                                    bool refresh_at_solution = true,
+                                    double residual_tolerance = 1e-13, int max_iterations = 30);
 
 }  // namespace ridesense::multibody

@@ -9,6 +9,7 @@
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 namespace ridesense::multibody {
 namespace {
@@ -69,9 +70,11 @@ struct Cvode {
   N_Vector abstol = nullptr;
   SUNMatrix matrix = nullptr;
   SUNLinearSolver solver = nullptr;
+  SUNNonlinearSolver fixed_point = nullptr;
   void* memory = nullptr;
   ~Cvode() {
     if (memory) CVodeFree(&memory);
+    if (fixed_point) SUNNonlinSolFree(fixed_point);
     if (solver) SUNLinSolFree(solver);
     if (matrix) SUNMatDestroy(matrix);
     if (abstol) N_VDestroy(abstol);
@@ -178,11 +181,18 @@ SimulationResult simulate(const VehicleModel& model, const vehicle::RoadInput& r
   if ((flag = CVodeSVtolerances(cv.memory, settings.relative_tolerance, cv.abstol)) != CV_SUCCESS)
     return fail("CVodeSVtolerances", flag, 0);
   if ((flag = CVodeSetUserData(cv.memory, &ctx)) != CV_SUCCESS) return fail("CVodeSetUserData", flag, 0);
-  cv.matrix = SUNDenseMatrix(kStateSize, kStateSize, cv.context);
-  cv.solver = SUNLinSol_Dense(cv.y, cv.matrix, cv.context);
-  if (!cv.matrix || !cv.solver) return fail("SUNLinSol_Dense", CV_MEM_FAIL, 0);
-  if ((flag = CVodeSetLinearSolver(cv.memory, cv.solver, cv.matrix)) != CV_SUCCESS)
-    return fail("CVodeSetLinearSolver", flag, 0);
+  if (settings.nonlinear_solver == vehicle::NonlinearSolver::kNewtonDense) {
+    cv.matrix = SUNDenseMatrix(kStateSize, kStateSize, cv.context);
+    cv.solver = SUNLinSol_Dense(cv.y, cv.matrix, cv.context);
+    if (!cv.matrix || !cv.solver) return fail("SUNLinSol_Dense", CV_MEM_FAIL, 0);
+    if ((flag = CVodeSetLinearSolver(cv.memory, cv.solver, cv.matrix)) != CV_SUCCESS)
+      return fail("CVodeSetLinearSolver", flag, 0);
+  } else {
+    cv.fixed_point = SUNNonlinSol_FixedPoint(cv.y, 0, cv.context);
+    if (!cv.fixed_point) return fail("SUNNonlinSol_FixedPoint", CV_MEM_FAIL, 0);
+    if ((flag = CVodeSetNonlinearSolver(cv.memory, cv.fixed_point)) != CV_SUCCESS)
+      return fail("CVodeSetNonlinearSolver", flag, 0);
+  }
   if ((flag = CVodeSetMaxNumSteps(cv.memory, settings.max_steps)) != CV_SUCCESS)
     return fail("CVodeSetMaxNumSteps", flag, 0);
   if (settings.max_step > 0 && (flag = CVodeSetMaxStep(cv.memory, settings.max_step)) != CV_SUCCESS)

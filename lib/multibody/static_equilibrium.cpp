@@ -45,7 +45,7 @@ StaticEquilibrium solve_static_equilibrium(const VehicleModel& model, VehicleDat
       GenVec zp = z, zm = z;
       zp[kRideCoordinates[k]] += h;
       zm[kRideCoordinates[k]] -= h;
-      Vec7 qp, qm;
+      Vec7 qp = Vec7::Zero(), qm = Vec7::Zero();
       ok = ride_forces(model, data, zp, &qp) && ride_forces(model, data, zm, &qm);
       jac.col(k) = (qp - qm) / (2.0 * h);
     }

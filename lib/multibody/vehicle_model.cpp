@@ -84,6 +84,7 @@ void VehicleData::reset(const VehicleModel& model) {
     warm_start[i] = design_guess(model.corner(i), z);
     corners[i] = CornerState{};
     corners[i].x = warm_start[i];
+    lu_valid[i] = false;
   }
   mass_matrix.setZero();
   force_gravity.setZero();
@@ -127,13 +128,19 @@ EvaluationStatus evaluate(const VehicleModel& model, VehicleData& data, const Ge
     // The warm start is kept relative to the chassis CG, so that the vehicle's travel (tens of
     // metres) does not move the starting point away from the solution.
     CornerVec x = shift_points(data.warm_start[i], z.segment<3>(Coord::kX));
-    PositionSolve solve = solve_corner_position(g, p, &x, &data.lu, &data.phi_x, &data.phi_p);
+    const bool need_jacobians = level != EvaluationLevel::kPosition;
+    auto& lu = data.lu[i];
+    PositionSolve solve = solve_corner_position(g, p, &x, &lu, &data.phi_x, &data.phi_p,
+                                                data.lu_valid[i], need_jacobians);
     if (!solve.converged || !same_assembly(g, x, rot)) {
       x = design_guess(g, z);
-      solve = solve_corner_position(g, p, &x, &data.lu, &data.phi_x, &data.phi_p);
-      if (!solve.converged || !same_assembly(g, x, rot))
+      solve = solve_corner_position(g, p, &x, &lu, &data.phi_x, &data.phi_p, false, need_jacobians);
+      if (!solve.converged || !same_assembly(g, x, rot)) {
+        data.lu_valid[i] = false;
         return EvaluationStatus::kPositionProblemFailed;
+      }
     }
+    data.lu_valid[i] = true;
     data.warm_start[i] = shift_points(x, -z.segment<3>(Coord::kX));
     cs.x = x;
     cs.residual = solve.residual;
@@ -145,17 +152,29 @@ EvaluationStatus evaluate(const VehicleModel& model, VehicleData& data, const Ge
     cs.loaded_radius = z_i - road[i].height;
     if (level == EvaluationLevel::kPosition) continue;
 
-    // Velocity problem: p_dot = P_z z_dot, Phi_x x_dot = -Phi_p p_dot.
-    Eigen::Matrix<double, kCornerDriving, kDof> p_z = Eigen::Matrix<double, kCornerDriving, kDof>::Zero();
-    Eigen::Matrix<double, kCornerDriving, 1> p_ddot_bias = Eigen::Matrix<double, kCornerDriving, 1>::Zero();
+    // Velocity problem: p_dot = P_z z_dot, Phi_x x_dot = -Phi_p p_dot. P_z is non-zero only in
+    // the chassis columns (chassis point k moves with r_dot - [arm_k]x T eta_dot) and in the
+    // corner's own z_i column, so Phi_p P_z is formed block by block for those 7 columns.
+    Eigen::Matrix<double, kCornerCoords, 7> phi_p_pz;
+    phi_p_pz.setZero();
+    Eigen::Matrix<double, kCornerDriving, 1> p_ddot_bias;
+    DrivingVec p_dot;
+    const Vec3 r_dot = z_dot.segment<3>(Coord::kX);
     for (int k = 0; k < 6; ++k) {
       const Vec3 arm = rot * g.chassis_points[k];  // from the CG to the point, world axes
-      p_z.block<3, 3>(3 * k, Coord::kX).setIdentity();
-      p_z.block<3, 3>(3 * k, Coord::kRoll) = -skew(arm) * t_map;
+      const auto block = data.phi_p.middleCols<3>(3 * k);
+      phi_p_pz.leftCols<3>() += block;
+      phi_p_pz.middleCols<3>(3).noalias() -= block * (skew(arm) * t_map);
+      p_dot.segment<3>(3 * k) = r_dot + omega.cross(arm);
       p_ddot_bias.segment<3>(3 * k) = alpha_bias.cross(arm) + omega.cross(omega.cross(arm));
     }
-    p_z(DrivingIndex::kWz, Coord::wheel_z(i)) = 1.0;
-    cs.r = -data.lu.solve(data.phi_p * p_z);
+    phi_p_pz.col(6) = data.phi_p.col(DrivingIndex::kWz);
+    p_dot[DrivingIndex::kWz] = z_dot[Coord::wheel_z(i)];
+    p_ddot_bias[DrivingIndex::kWz] = 0.0;
+    const Eigen::Matrix<double, kCornerCoords, 7> r7 = -lu.solve(phi_p_pz);
+    cs.r.setZero();
+    cs.r.leftCols<6>() = r7.leftCols<6>();
+    cs.r.col(Coord::wheel_z(i)) = r7.col(6);
     cs.x_dot = cs.r * z_dot;
     cs.strut_rate = cs.x_dot[I::kDl];
     cs.strut_force = -axle.spring_stiffness * (cs.strut_length - axle.spring_natural_length) -
@@ -167,9 +186,8 @@ EvaluationStatus evaluate(const VehicleModel& model, VehicleData& data, const Ge
     if (level == EvaluationLevel::kVelocity) continue;
 
     // Acceleration problem with z_ddot = 0.
-    const DrivingVec p_dot = p_z * z_dot;
     const CornerVec gamma = corner_acceleration_bias(g, x, p, cs.x_dot, p_dot);
-    cs.x_ddot_bias = -data.lu.solve(data.phi_p * p_ddot_bias + gamma);
+    cs.x_ddot_bias = -lu.solve(data.phi_p * p_ddot_bias + gamma);
   }
   if (level != EvaluationLevel::kDynamics) return EvaluationStatus::kOk;
 

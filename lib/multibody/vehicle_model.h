@@ -107,8 +107,10 @@ struct VehicleData {
   double potential_energy = 0;  ///< gravity + springs + tyres [J], gravity zero at z = 0
   double constraint_residual = 0;  ///< max |Phi| over the corners [m]
   Eigen::LDLT<GenMat> mass_factor;
-  // Scratch, reused between evaluations.
-  Eigen::PartialPivLU<CornerJac> lu;
+  // Per-corner factorisation of Phi_x, reused by the chord iterations of the next position
+  // problem, and scratch Jacobians.
+  std::array<Eigen::PartialPivLU<CornerJac>, vehicle::kNumCorners> lu;
+  std::array<bool, vehicle::kNumCorners> lu_valid{};
   CornerJac phi_x;
   DrivingJac phi_p;
 };

@@ -1,0 +1,591 @@
+// Tests of the config loaders: the shipped files load with the paper's numbers, and each kind of
+// bad input is reported with file, line, key path and value (docs/configs.md).
+#include "io/config_loader.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "io/yaml_reader.h"
+
+namespace ridesense::io {
+namespace {
+
+using vehicle::Corner;
+using vehicle::ObstacleShape;
+using vehicle::ObstacleSide;
+
+constexpr double kTol = 1e-12;        // [m] after the mm -> m conversion
+constexpr double kWheelbase = 2.560;  // [m], paper Table 1 front and rear wheel-centre x
+
+std::string source_path(const std::string& relative) {
+  return std::string(RIDESENSE_SOURCE_DIR) + "/" + relative;
+}
+
+std::string read_text(const std::string& relative) {
+  std::ifstream stream(source_path(relative), std::ios::binary);
+  EXPECT_TRUE(stream) << relative;
+  return std::string((std::istreambuf_iterator<char>(stream)), std::istreambuf_iterator<char>());
+}
+
+/// 1-based line of the first occurrence of `needle` in `text` (0 if absent).
+int line_containing(const std::string& text, const std::string& needle) {
+  const std::size_t at = text.find(needle);
+  if (at == std::string::npos) return 0;
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+}
+
+/// `text` with the first `from` replaced by `to`; the test fails if `from` is absent.
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "test fixture text not found: " << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+/// The ConfigError thrown by `load` (a failed expectation if none is thrown).
+ConfigError error_of(const std::function<void()>& load) {
+  try {
+    load();
+  } catch (const ConfigError& error) {
+    return error;
+  }
+  ADD_FAILURE() << "no ConfigError thrown";
+  return ConfigError("", 0, "", "", "", "");
+}
+
+/// The message names the file, line and key path in the documented format and shows `value`.
+void expect_error(const ConfigError& error, const std::string& file, int line,
+                  const std::string& key_path, const std::string& value) {
+  const std::string what = error.what();
+  const std::string prefix = file + ":" + std::to_string(line) + ": " + key_path + ": ";
+  EXPECT_EQ(what.rfind(prefix, 0), 0u) << "expected prefix '" << prefix << "' in: " << what;
+  EXPECT_NE(what.find("(got "), std::string::npos) << what;
+  EXPECT_NE(what.find("; expected "), std::string::npos) << what;
+  EXPECT_NE(error.got().find(value), std::string::npos)
+      << "value '" << value << "' not in got '" << error.got() << "': " << what;
+  EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  EXPECT_EQ(error.file(), file);
+  EXPECT_EQ(error.line(), line);
+  EXPECT_EQ(error.key_path(), key_path);
+}
+
+const std::string kVehicleFile = "bad_vehicle.yaml";
+const std::string kSensorsFile = "bad_sensors.yaml";
+const std::string kScenariosFile = "bad_scenarios.yaml";
+
+// Each bad-vehicle test edits the shipped file in one place and expects the error there.
+void expect_vehicle_error(const std::string& from, const std::string& to,
+                          const std::string& key_path, const std::string& value) {
+  const std::string text = replaced(read_text("configs/vehicle.yaml"), from, to);
+  const int line = line_containing(text, to);
+  expect_error(error_of([&] { load_vehicle_from_string(text, kVehicleFile); }), kVehicleFile, line,
+               key_path, value);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Shipped files
+
+TEST(ShippedConfigs, VehicleLoadsInIsoFrameAndSi) {
+  const LoadedVehicle loaded = load_vehicle(source_path("configs/vehicle.yaml"));
+  const vehicle::VehicleParameters& p = loaded.parameters;
+  EXPECT_EQ(p.name, "paper_isa_2026");
+  EXPECT_DOUBLE_EQ(p.gravity, 9.81);
+
+  const Vec3 fl = p.hardpoints(static_cast<int>(Corner::kFrontLeft)).wheel_centre;
+  EXPECT_NEAR(fl.x(), 1.233, kTol);
+  EXPECT_NEAR(fl.y(), 0.760, kTol);
+  EXPECT_NEAR(fl.z(), -0.120, kTol);
+  EXPECT_NEAR(p.wheelbase(), kWheelbase, kTol);
+
+  const vehicle::Hardpoints rl = p.hardpoints(static_cast<int>(Corner::kRearLeft));
+  const vehicle::Hardpoints rr = p.hardpoints(static_cast<int>(Corner::kRearRight));
+  const auto expect_mirror = [](const Vec3& left, const Vec3& right) {
+    EXPECT_DOUBLE_EQ(right.x(), left.x());
+    EXPECT_DOUBLE_EQ(right.y(), -left.y());
+    EXPECT_DOUBLE_EQ(right.z(), left.z());
+  };
+  expect_mirror(rl.wheel_centre, rr.wheel_centre);
+  expect_mirror(rl.lca_outer, rr.lca_outer);
+  expect_mirror(rl.strut_top_mount, rr.strut_top_mount);
+  EXPECT_NEAR(rl.wheel_centre.x(), -1.327, kTol);
+  EXPECT_NEAR(rl.wheel_centre.y(), 0.797, kTol);
+
+  EXPECT_DOUBLE_EQ(p.chassis.mass, 1450.0);
+  EXPECT_DOUBLE_EQ(p.chassis.moments.z(), 600.0);
+  EXPECT_DOUBLE_EQ(p.rear.suspension.mass, 14.4);
+  EXPECT_DOUBLE_EQ(p.front.wheel.moments.y(), 1.0);
+  EXPECT_DOUBLE_EQ(p.front.spring_natural_length, 0.6215);
+  EXPECT_DOUBLE_EQ(p.rear.spring_natural_length, 0.6535);
+  EXPECT_DOUBLE_EQ(p.rear.tyre_stiffness, 210000.0);
+  EXPECT_DOUBLE_EQ(p.front.tyre_unloaded_radius, 0.3);
+
+  EXPECT_EQ(loaded.text, read_text("configs/vehicle.yaml"));
+  EXPECT_EQ(loaded.hash.size(), 16u);
+  EXPECT_EQ(loaded.hash, config_hash(loaded.text));
+  EXPECT_EQ(loaded.hash.find_first_not_of("0123456789abcdef"), std::string::npos);
+}
+
+TEST(ShippedConfigs, Iso8855FrameGivesTheSameVehicle) {
+  // The shipped file with every hardpoint line rewritten as (-x, -y, z) in frame iso8855.
+  std::istringstream paper_text(read_text("configs/vehicle.yaml"));
+  std::string iso_text;
+  for (std::string line; std::getline(paper_text, line);) {
+    const std::size_t open = line.find('[');
+    double x = 0, y = 0, z = 0;
+    if (line.rfind("    ", 0) == 0 && open != std::string::npos &&
+        std::sscanf(line.c_str() + open, "[%lf, %lf, %lf]", &x, &y, &z) == 3) {
+      line = line.substr(0, open) + "[" + std::to_string(-x) + ", " + std::to_string(-y) + ", " +
+             std::to_string(z) + "]";
+    }
+    iso_text += line + "\n";
+  }
+  iso_text = replaced(iso_text, "hardpoint_frame: paper_body", "hardpoint_frame: iso8855");
+  ASSERT_NE(iso_text.find("wheel_centre:      [1233.000000, 760.000000, -120.000000]"),
+            std::string::npos);
+
+  const vehicle::VehicleParameters paper =
+      load_vehicle(source_path("configs/vehicle.yaml")).parameters;
+  const vehicle::VehicleParameters iso =
+      load_vehicle_from_string(iso_text, "iso_vehicle.yaml").parameters;
+  for (int corner = 0; corner < vehicle::kNumCorners; ++corner) {
+    const vehicle::Hardpoints a = paper.hardpoints(corner);
+    const vehicle::Hardpoints b = iso.hardpoints(corner);
+    EXPECT_NEAR((a.wheel_centre - b.wheel_centre).norm(), 0.0, kTol) << corner;
+    EXPECT_NEAR((a.uca_rear - b.uca_rear).norm(), 0.0, kTol) << corner;
+    EXPECT_NEAR((a.strut_top_mount - b.strut_top_mount).norm(), 0.0, kTol) << corner;
+  }
+}
+
+TEST(ShippedConfigs, SensorsLoad) {
+  const LoadedSensors loaded = load_sensors(source_path("configs/sensors.yaml"));
+  EXPECT_EQ(loaded.parameters.master_seed, 20260183u);
+  EXPECT_DOUBLE_EQ(loaded.parameters.sample_rate, 250.0);
+  EXPECT_DOUBLE_EQ(loaded.parameters.accelerometer_noise, 0.45);
+  EXPECT_DOUBLE_EQ(loaded.parameters.gyroscope_noise, 0.011);
+  EXPECT_DOUBLE_EQ(loaded.parameters.deflection_noise, 0.01);
+  EXPECT_EQ(loaded.hash, config_hash(loaded.text));
+}
+
+TEST(ShippedConfigs, PaperScenariosAreTheTable4Matrix) {
+  const LoadedScenarios loaded = load_scenarios(source_path("scenarios/paper.yaml"), kWheelbase);
+  ASSERT_EQ(loaded.runs.size(), 72u);
+  std::set<std::string> ids;
+  int symmetric = 0;
+  for (const vehicle::Scenario& s : loaded.runs) {
+    ids.insert(s.id);
+    EXPECT_EQ(s.id, vehicle::make_scenario_id(s));
+    EXPECT_DOUBLE_EQ(s.obstacle_time, 1.0);
+    EXPECT_DOUBLE_EQ(s.duration, 5.0);
+    EXPECT_NE(s.shape, ObstacleShape::kFlat);
+    if (s.side == ObstacleSide::kBoth) ++symmetric;
+  }
+  EXPECT_EQ(ids.size(), 72u);
+  EXPECT_EQ(symmetric, 24);
+  EXPECT_EQ(ids.count("bump_v7.5_h0.10_l1.25_left"), 1u);
+  EXPECT_EQ(ids.count("pothole_v10.0_h0.05_l1.00_right"), 1u);
+  // Order: shape, speed, height, length, side, outermost first.
+  EXPECT_EQ(loaded.runs.front().id, "bump_v5.0_h0.05_l1.00_both");
+  EXPECT_EQ(loaded.runs[1].id, "bump_v5.0_h0.05_l1.00_left");
+  EXPECT_EQ(loaded.runs[3].id, "bump_v5.0_h0.05_l1.25_both");
+  EXPECT_EQ(loaded.runs[36].id, "pothole_v5.0_h0.05_l1.00_both");
+  EXPECT_EQ(loaded.runs.back().id, "pothole_v10.0_h0.10_l1.25_right");
+  EXPECT_TRUE(loaded.simulation.validate().empty());
+  EXPECT_DOUBLE_EQ(loaded.simulation.output_step, 1e-3);
+  EXPECT_EQ(loaded.simulation.max_steps, 200000);
+}
+
+TEST(ShippedConfigs, SmokeScenariosAreThreeShortRuns) {
+  const LoadedScenarios loaded = load_scenarios(source_path("scenarios/smoke.yaml"), kWheelbase);
+  ASSERT_EQ(loaded.runs.size(), 3u);
+  EXPECT_EQ(loaded.runs[0].id, "bump_v10.0_h0.05_l1.00_both");
+  EXPECT_DOUBLE_EQ(loaded.runs[0].duration, 1.5);
+  EXPECT_DOUBLE_EQ(loaded.runs[0].obstacle_time, 0.3);
+  EXPECT_EQ(loaded.runs[1].id, "pothole_v7.5_h0.10_l1.00_left");
+  EXPECT_DOUBLE_EQ(loaded.runs[1].duration, 1.5);
+  EXPECT_EQ(loaded.runs[2].id, "flat_v5.0");
+  EXPECT_DOUBLE_EQ(loaded.runs[2].duration, 1.0);
+  // No simulation block: the built-in settings.
+  EXPECT_DOUBLE_EQ(loaded.simulation.relative_tolerance,
+                   vehicle::SimulationSettings{}.relative_tolerance);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Files and syntax
+
+TEST(ConfigErrors, MissingFileIsNamed) {
+  const std::string path = source_path("configs/does_not_exist.yaml");
+  const ConfigError error = error_of([&] { load_vehicle(path); });
+  EXPECT_EQ(std::string(error.what()).rfind(path + ": (document): ", 0), 0u) << error.what();
+  EXPECT_EQ(error.line(), 0);
+  const ConfigError directory = error_of([&] { load_sensors(source_path("configs")); });
+  EXPECT_NE(std::string(directory.what()).find("a directory"), std::string::npos);
+}
+
+TEST(ConfigErrors, MalformedYaml) {
+  expect_vehicle_error("inertia_kgm2: [200, 500, 600]}", "inertia_kgm2: [200, 500, 600]]}",
+                       "(document)", "[200, 500, 600]]}");
+  const ConfigError error = error_of([] { parse_yaml("a: 1\nb: [1, 2] x\n", "x.yaml"); });
+  expect_error(error, "x.yaml", 2, "(document)", "\"b: [1, 2] x\"");
+  EXPECT_NE(error.problem().find("invalid YAML"), std::string::npos);
+}
+
+TEST(ConfigErrors, EmptyOrMultiDocumentFile) {
+  expect_error(error_of([] { load_sensors_from_string("# nothing\n", "e.yaml"); }), "e.yaml", 1,
+               "(document)", "no YAML content");
+  expect_error(error_of([] { parse_yaml("a: 1\n---\nb: 2\n", "two.yaml"); }), "two.yaml", 3,
+               "(document)", "2 documents");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Keys and types
+
+TEST(ConfigErrors, UnknownKey) {
+  expect_vehicle_error("natural_length_m: 0.6215}", "natural_length_m: 0.6215, preload_n: 10}",
+                       "front.spring.preload_n", "preload_n");
+}
+
+TEST(ConfigErrors, DuplicateKey) {
+  const std::string text = read_text("configs/vehicle.yaml") + "name: second_name\n";
+  const ConfigError error = error_of([&] { load_vehicle_from_string(text, kVehicleFile); });
+  const int first = line_containing(text, "name: paper_isa_2026");
+  expect_error(error, kVehicleFile, line_containing(text, "name: second_name"), "name",
+               "first at line " + std::to_string(first));
+}
+
+TEST(ConfigErrors, DuplicateKeyInFlowMap) {
+  expect_vehicle_error("{mass_kg: 6.5,", "{mass_kg: 6.5, mass_kg: 7.0,",
+                       "front.suspension_body.mass_kg", "mass_kg again");
+}
+
+TEST(ConfigErrors, MissingKeyIsReportedAtTheParentMap) {
+  const std::string to = "spring: {stiffness_npm: 50000, natural_length_m: 0.6215}";
+  expect_vehicle_error(
+      "spring: {stiffness_npm: 50000, damping_nspm: 3000, natural_length_m: 0.6215}", to,
+      "front.spring.damping_nspm", "nothing");
+  // A block map's mark is its first key: a missing hardpoint is reported there.
+  std::string text = read_text("configs/vehicle.yaml");
+  text = replaced(text, "    lca_rear:          [-1033, -450, -265]\n", "");
+  const ConfigError error = error_of([&] { load_vehicle_from_string(text, kVehicleFile); });
+  expect_error(error, kVehicleFile, line_containing(text, "wheel_centre:      [-1233"),
+               "front.hardpoints_mm.lca_rear", "nothing");
+  // A missing top-level key: the document's first line with a key.
+  text = replaced(read_text("configs/vehicle.yaml"), "name: paper_isa_2026\n", "");
+  expect_error(error_of([&] { load_vehicle_from_string(text, kVehicleFile); }), kVehicleFile,
+               line_containing(text, "format:"), "name", "nothing");
+}
+
+TEST(ConfigErrors, MapWhereScalarExpected) {
+  expect_vehicle_error("mass_kg: 1450", "mass_kg: {value: 1450}", "chassis.mass_kg", "a map");
+}
+
+TEST(ConfigErrors, StringWhereNumberExpected) {
+  expect_vehicle_error("mass_kg: 6.5", "mass_kg: \"6.5\"", "front.suspension_body.mass_kg",
+                       "\"6.5\"");
+  expect_vehicle_error("damping_nspm: 500", "damping_nspm: soft", "front.tyre.damping_nspm",
+                       "soft");
+}
+
+TEST(ConfigErrors, ScalarWhereMapOrSequenceExpected) {
+  expect_vehicle_error("tyre: {stiffness_npm: 210000, damping_nspm: 500, unloaded_radius_m: 0.3}",
+                       "tyre: 210000", "front.tyre", "210000");
+  expect_vehicle_error("[-1233, -760, -120]", "-1233", "front.hardpoints_mm.wheel_centre", "-1233");
+  expect_vehicle_error("[-1233, -760, -120]", "[-1233, -760]", "front.hardpoints_mm.wheel_centre",
+                       "a sequence of 2 items");
+}
+
+TEST(ConfigErrors, EmptyValueIsReportedAtItsKey) {
+  std::string text = read_text("configs/vehicle.yaml");
+  text = replaced(text, "gravity_mps2: 9.81", "gravity_mps2:");
+  expect_error(error_of([&] { load_vehicle_from_string(text, kVehicleFile); }), kVehicleFile,
+               line_containing(text, "gravity_mps2:"), "gravity_mps2", "null");
+  // An empty map value, followed by a blank line and another key.
+  text = replaced(read_text("configs/vehicle.yaml"),
+                  "chassis: {mass_kg: 1450, inertia_kgm2: [200, 500, 600]}", "chassis:");
+  expect_error(error_of([&] { load_vehicle_from_string(text, kVehicleFile); }), kVehicleFile,
+               line_containing(text, "chassis:"), "chassis", "null");
+}
+
+TEST(ConfigErrors, NanAndInfinityAreRejected) {
+  expect_vehicle_error("gravity_mps2: 9.81", "gravity_mps2: .nan", "gravity_mps2", ".nan");
+  expect_vehicle_error("unloaded_radius_m: 0.3", "unloaded_radius_m: .inf",
+                       "front.tyre.unloaded_radius_m", ".inf");
+  expect_vehicle_error("[-1233, -760, -120]", "[-1233, -.inf, -120]",
+                       "front.hardpoints_mm.wheel_centre[1]", "-.inf");
+  expect_vehicle_error("natural_length_m: 0.6215", "natural_length_m: 1e999",
+                       "front.spring.natural_length_m", "1e999");
+}
+
+TEST(YamlReader, BooleansAreOnlyTrueAndFalse) {
+  const std::string text = "a: true\nb: false\nc: yes\nd: on\ne: 1\nf: \"true\"\ng: True\n";
+  const MapReader map(parse_yaml(text, "b.yaml"), "b.yaml", "",
+                      {"a", "b", "c", "d", "e", "f", "g"});
+  EXPECT_TRUE(map.require_bool("a"));
+  EXPECT_FALSE(map.require_bool("b"));
+  EXPECT_TRUE(map.optional_bool("missing", true));
+  expect_error(error_of([&] { map.require_bool("c"); }), "b.yaml", 3, "c", "yes");
+  expect_error(error_of([&] { map.require_bool("d"); }), "b.yaml", 4, "d", "on");
+  expect_error(error_of([&] { map.require_bool("e"); }), "b.yaml", 5, "e", "1");
+  expect_error(error_of([&] { map.require_bool("f"); }), "b.yaml", 6, "f", "\"true\"");
+  expect_error(error_of([&] { map.require_bool("g"); }), "b.yaml", 7, "g", "True");
+}
+
+TEST(YamlReader, IntegersAndEnums) {
+  const std::string text = "n: 12\nm: 1.5\nu: -3\nbig: 99999999999\ns: left\nt: middle\n";
+  const MapReader map(parse_yaml(text, "i.yaml"), "i.yaml", "", {"n", "m", "u", "big", "s", "t"});
+  EXPECT_EQ(map.require_int("n"), 12);
+  EXPECT_EQ(map.require_uint64("n"), 12u);
+  EXPECT_EQ(map.require_int("u"), -3);
+  EXPECT_EQ(map.require_uint64("big"), 99999999999u);
+  expect_error(error_of([&] { map.require_int("m"); }), "i.yaml", 2, "m", "1.5");
+  expect_error(error_of([&] { map.require_uint64("u"); }), "i.yaml", 3, "u", "-3");
+  expect_error(error_of([&] { map.require_int("big"); }), "i.yaml", 4, "big", "99999999999");
+  EXPECT_EQ(map.require_enum("s", {"left", "right"}), "left");
+  expect_error(error_of([&] {
+                 map.require_enum("t", {"left", "right"});
+               }),
+               "i.yaml", 6, "t", "middle");
+  expect_error(error_of([&] { map.require_string("absent"); }), "i.yaml", 1, "absent", "nothing");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Vehicle checks
+
+TEST(VehicleErrors, NegativeMass) {
+  expect_vehicle_error("mass_kg: 14.4", "mass_kg: -14.4", "rear.suspension_body.mass_kg", "-14.4");
+}
+
+TEST(VehicleErrors, ZeroStiffness) {
+  expect_vehicle_error("stiffness_npm: 210000", "stiffness_npm: 0", "front.tyre.stiffness_npm",
+                       "0");
+}
+
+TEST(VehicleErrors, NegativeDamping) {
+  expect_vehicle_error("damping_nspm: 3000", "damping_nspm: -1", "front.spring.damping_nspm", "-1");
+}
+
+TEST(VehicleErrors, InertiaTriangleInequality) {
+  expect_vehicle_error("inertia_kgm2: [200, 500, 600]", "inertia_kgm2: [200, 500, 800]",
+                       "chassis.inertia_kgm2", "[200, 500, 800]");
+}
+
+TEST(VehicleErrors, DegenerateLowerArmTriangle) {
+  // lca_outer halfway between the two inner pivots: the arm is a line.
+  expect_vehicle_error("lca_outer:         [-1233, -750, -320]",
+                       "lca_outer:         [-1233, -425, -267.5]", "front.hardpoints_mm.lca_outer",
+                       "[-1233, -425, -267.5]");
+}
+
+TEST(VehicleErrors, CoincidentPivotsAndStrutMounts) {
+  expect_vehicle_error("uca_rear:          [1577, -490, 130]",
+                       "uca_rear:          [1427, -450, 125]", "rear.hardpoints_mm.uca_rear",
+                       "same as uca_front");
+  expect_vehicle_error("strut_top_mount:   [-1193, -500, 230]",
+                       "strut_top_mount:   [-1233, -600, -270]",
+                       "front.hardpoints_mm.strut_top_mount", "same as strut_lower_mount");
+}
+
+TEST(VehicleErrors, RightSideHardpoint) {
+  // y > 0 in the paper frame is the right side (ISO y < 0).
+  expect_vehicle_error("tierod_outer:      [1477, -750, -100]",
+                       "tierod_outer:      [1477, 750, -100]", "rear.hardpoints_mm.tierod_outer",
+                       "[1477, 750, -100]");
+}
+
+TEST(VehicleErrors, RearAxleAheadOfFront) {
+  std::string text = read_text("configs/vehicle.yaml");
+  text = replaced(text, "wheel_centre:      [1327, -797, -100]",
+                  "wheel_centre:      [-1327, -797, -100]");
+  expect_error(error_of([&] { load_vehicle_from_string(text, kVehicleFile); }), kVehicleFile,
+               line_containing(text, "[-1327, -797, -100]"), "rear.hardpoints_mm.wheel_centre",
+               "1.327");
+}
+
+TEST(VehicleErrors, NonAxisymmetricWheel) {
+  expect_vehicle_error("wheel: {mass_kg: 25.0, inertia_kgm2: [0.800, 1.000, 0.800]}",
+                       "wheel: {mass_kg: 25.0, inertia_kgm2: [0.800, 1.000, 0.700]}",
+                       "front.wheel.inertia_kgm2", "[0.8, 1, 0.7]");
+}
+
+TEST(VehicleErrors, WrongFormatAndVersion) {
+  expect_vehicle_error("format: ridesense-vehicle", "format: ridesense-sensors", "format",
+                       "ridesense-sensors");
+  expect_vehicle_error("version: 1", "version: 2", "version", "2");
+  expect_vehicle_error("hardpoint_frame: paper_body", "hardpoint_frame: sae", "hardpoint_frame",
+                       "sae");
+  // A sensors file given as the vehicle: its format is reported, not its unknown keys.
+  const std::string sensors = read_text("configs/sensors.yaml");
+  expect_error(error_of([&] { load_vehicle_from_string(sensors, kVehicleFile); }), kVehicleFile,
+               line_containing(sensors, "format:"), "format", "ridesense-sensors");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sensor checks
+
+TEST(SensorErrors, SampleRateMustDivide1000) {
+  const std::string text =
+      replaced(read_text("configs/sensors.yaml"), "sample_rate_hz: 250", "sample_rate_hz: 300");
+  expect_error(error_of([&] { load_sensors_from_string(text, kSensorsFile); }), kSensorsFile,
+               line_containing(text, "sample_rate_hz"), "sample_rate_hz", "300");
+  for (const char* ok : {"1000", "500", "125", "100"}) {
+    const std::string good = replaced(read_text("configs/sensors.yaml"), "sample_rate_hz: 250",
+                                      std::string("sample_rate_hz: ") + ok);
+    EXPECT_NO_THROW(load_sensors_from_string(good, kSensorsFile)) << ok;
+  }
+  const std::string too_fast =
+      replaced(read_text("configs/sensors.yaml"), "sample_rate_hz: 250", "sample_rate_hz: 2000");
+  EXPECT_THROW(load_sensors_from_string(too_fast, kSensorsFile), ConfigError);
+}
+
+TEST(SensorErrors, NegativeSeedAndNoise) {
+  std::string text =
+      replaced(read_text("configs/sensors.yaml"), "master_seed: 20260183", "master_seed: -5");
+  expect_error(error_of([&] { load_sensors_from_string(text, kSensorsFile); }), kSensorsFile,
+               line_containing(text, "master_seed"), "master_seed", "-5");
+  text = replaced(read_text("configs/sensors.yaml"), "noise_std_radps: 0.011",
+                  "noise_std_radps: -0.011");
+  expect_error(error_of([&] { load_sensors_from_string(text, kSensorsFile); }), kSensorsFile,
+               line_containing(text, "noise_std_radps"), "gyroscope.noise_std_radps", "-0.011");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scenario checks
+
+const std::string kScenarioHeader = "format: ridesense-scenarios\nversion: 1\n";
+
+ConfigError scenario_error(const std::string& body, double wheelbase = 0) {
+  return error_of(
+      [&] { load_scenarios_from_string(kScenarioHeader + body, kScenariosFile, wheelbase); });
+}
+
+TEST(ScenarioErrors, EmptyRunList) {
+  expect_error(scenario_error("runs: []\n"), kScenariosFile, 3, "runs", "a sequence of 0 items");
+  const ConfigError none = scenario_error("defaults: {duration_s: 2.0}\n");
+  expect_error(none, kScenariosFile, 1, "(document)", "no matrix and no runs");
+  EXPECT_NE(std::string(none.what()).find("no runs"), std::string::npos);
+}
+
+TEST(ScenarioErrors, DuplicateIds) {
+  const ConfigError error = scenario_error(
+      "runs:\n"
+      "  - {shape: flat, speed_mps: 5.0}\n"
+      "  - {shape: flat, speed_mps: 5.0, duration_s: 2.0}\n");
+  expect_error(error, kScenariosFile, 5, "runs[1]", "flat_v5.0");
+  EXPECT_NE(error.got().find("runs[1] repeats runs[0], line 4"), std::string::npos) << error.what();
+
+  // An explicit id that repeats a matrix run's.
+  const ConfigError with_matrix = scenario_error(
+      "matrix: {shape: [bump], speed_mps: [5.0], height_m: [0.05], length_m: [1.0], side: [both]}\n"
+      "runs:\n"
+      "  - {shape: flat, speed_mps: 5.0, id: bump_v5.0_h0.05_l1.00_both}\n");
+  expect_error(with_matrix, kScenariosFile, 5, "runs[0].id", "bump_v5.0_h0.05_l1.00_both");
+  EXPECT_NE(with_matrix.got().find("runs[0] repeats matrix run 0, line 3"), std::string::npos)
+      << with_matrix.what();
+}
+
+TEST(ScenarioErrors, RunValues) {
+  expect_error(scenario_error("runs:\n  - {shape: bump, speed_mps: 0, height_m: 0.1, length_m: 1, "
+                              "side: both}\n"),
+               kScenariosFile, 4, "runs[0].speed_mps", "0");
+  expect_error(scenario_error("runs:\n  - {shape: pothole, speed_mps: 5, height_m: -0.1, "
+                              "length_m: 1, side: both}\n"),
+               kScenariosFile, 4, "runs[0].height_m", "-0.1");
+  expect_error(
+      scenario_error("runs:\n  - {shape: bump, speed_mps: 5, height_m: 0.1, side: both}\n"),
+      kScenariosFile, 4, "runs[0].length_m", "nothing");
+  expect_error(scenario_error("runs:\n  - {shape: flat, speed_mps: 5, height_m: 0.1}\n"),
+               kScenariosFile, 4, "runs[0].height_m", "0.1");
+  expect_error(scenario_error("runs:\n  - {shape: ramp, speed_mps: 5}\n"), kScenariosFile, 4,
+               "runs[0].shape", "ramp");
+  expect_error(scenario_error("runs:\n  - {shape: flat, speed_mps: 5, id: \"my run\"}\n"),
+               kScenariosFile, 4, "runs[0].id", "my run");
+  expect_error(scenario_error("runs:\n  - {shape: flat, speed_mps: 5.25}\n"), kScenariosFile, 4,
+               "runs[0].speed_mps", "5.25");
+  EXPECT_NO_THROW(load_scenarios_from_string(
+      kScenarioHeader + "runs:\n  - {shape: flat, speed_mps: 5.25, id: flat_v5.25}\n",
+      kScenariosFile));
+}
+
+TEST(ScenarioErrors, Times) {
+  expect_error(scenario_error("runs:\n  - {shape: flat, speed_mps: 5, duration_s: 1.5, "
+                              "obstacle_time_s: 2.0}\n"),
+               kScenariosFile, 4, "runs[0].obstacle_time_s",
+               "obstacle_time_s 2 with duration_s 1.5");
+  // A default obstacle time too late for a run's own duration is reported at the default.
+  expect_error(scenario_error("defaults: {obstacle_time_s: 3.0}\n"
+                              "runs:\n  - {shape: flat, speed_mps: 5, duration_s: 2.0}\n"),
+               kScenariosFile, 3, "defaults.obstacle_time_s", "obstacle_time_s 3");
+  expect_error(
+      scenario_error("defaults: {duration_s: 0}\nruns:\n  - {shape: flat, speed_mps: 5}\n"),
+      kScenariosFile, 3, "defaults.duration_s", "0");
+  // With a wheelbase, the rear axle must clear the obstacle: 0.3 + (2.56 + 1) / 5 = 1.012 s.
+  const std::string late_rear =
+      "runs:\n  - {shape: bump, speed_mps: 5, height_m: 0.05, length_m: 1, side: left, "
+      "obstacle_time_s: 0.3, duration_s: 1.0}\n";
+  EXPECT_NO_THROW(load_scenarios_from_string(kScenarioHeader + late_rear, kScenariosFile));
+  expect_error(scenario_error(late_rear, kWheelbase), kScenariosFile, 4, "runs[0].duration_s",
+               "rear axle leaves at 1.012");
+}
+
+TEST(ScenarioErrors, MatrixValues) {
+  expect_error(scenario_error("matrix:\n  shape: [bump, flat]\n  speed_mps: [5.0]\n"
+                              "  height_m: [0.05]\n  length_m: [1.0]\n  side: [both]\n"),
+               kScenariosFile, 4, "matrix.shape[1]", "flat");
+  expect_error(scenario_error("matrix:\n  shape: [bump]\n  speed_mps: []\n"
+                              "  height_m: [0.05]\n  length_m: [1.0]\n  side: [both]\n"),
+               kScenariosFile, 5, "matrix.speed_mps", "a sequence of 0 items");
+  expect_error(scenario_error("matrix:\n  shape: [bump]\n  speed_mps: [5.0, 5.0]\n"
+                              "  height_m: [0.05]\n  length_m: [1.0]\n  side: [both]\n"),
+               kScenariosFile, 4, "matrix", "bump_v5.0_h0.05_l1.00_both");
+}
+
+TEST(ScenarioErrors, SimulationSettingsAreValidated) {
+  expect_error(scenario_error("simulation:\n  output_step_s: 0.001\n  relative_tolerance: 2\n"
+                              "runs:\n  - {shape: flat, speed_mps: 5}\n"),
+               kScenariosFile, 5, "simulation.relative_tolerance", "2");
+  const ConfigError steps =
+      scenario_error("simulation: {max_steps: 0}\nruns:\n  - {shape: flat, speed_mps: 5}\n");
+  expect_error(steps, kScenariosFile, 3, "simulation.max_steps", "0");
+  EXPECT_NE(steps.expected().find("max_steps must be > 0"), std::string::npos);
+  expect_error(
+      scenario_error("simulation: {max_steps: 2.5e5}\nruns:\n  - {shape: flat, speed_mps: 5}\n"),
+      kScenariosFile, 3, "simulation.max_steps", "2.5e5");
+  expect_error(
+      scenario_error("simulation: {max_step_s: .nan}\nruns:\n  - {shape: flat, speed_mps: 5}\n"),
+      kScenariosFile, 3, "simulation.max_step_s", ".nan");
+}
+
+}  // namespace
+}  // namespace ridesense::io
+
+namespace ridesense::io {
+namespace {
+
+TEST(ScenarioLoaderSolver, NonlinearSolverIsSelectableAndChecked) {
+  const std::string base =
+      "format: ridesense-scenarios\nversion: 1\nsimulation:\n  nonlinear_solver: ";
+  const std::string runs = "\nruns:\n  - {shape: flat, speed_mps: 5.0}\n";
+  EXPECT_EQ(load_scenarios_from_string(base + "newton_dense" + runs, "s.yaml").simulation.nonlinear_solver,
+            vehicle::NonlinearSolver::kNewtonDense);
+  EXPECT_EQ(load_scenarios_from_string(base + "fixed_point" + runs, "s.yaml").simulation.nonlinear_solver,
+            vehicle::NonlinearSolver::kFixedPoint);
+  try {
+    load_scenarios_from_string(base + "gauss_seidel" + runs, "s.yaml");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("s.yaml:4"), std::string::npos) << what;
+    EXPECT_NE(what.find("simulation.nonlinear_solver"), std::string::npos) << what;
+    EXPECT_NE(what.find("gauss_seidel"), std::string::npos) << what;
+  }
+}
+
+}  // namespace
+}  // namespace ridesense::io

@@ -19,7 +19,7 @@ readonly PACKAGES=(
   libeigen3-dev libsundials-dev libyaml-cpp-dev libcli11-dev libhdf5-dev
   libgtest-dev libbenchmark-dev
   # drivers and plots (scripts/)
-  parallel python3-matplotlib python3-h5py python3-numpy
+  parallel python3-matplotlib python3-h5py python3-numpy time
 )
 
 usage() {

@@ -1,0 +1,91 @@
+#include "pipeline/mbsim_reports.h"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <stdexcept>
+
+namespace ridesense::pipeline {
+namespace {
+
+using multibody::Coord;
+using multibody::CornerIndex;
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+/// printf-style formatting into a std::string.
+std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+std::string format(const char* fmt, ...) {
+  va_list args;
+  va_start(args, fmt);
+  va_list copy;
+  va_copy(copy, args);
+  const int size = std::vsnprintf(nullptr, 0, fmt, copy);
+  va_end(copy);
+  std::string text(size > 0 ? static_cast<size_t>(size) : 0, '\0');
+  if (size > 0) std::vsnprintf(text.data(), text.size() + 1, fmt, args);
+  va_end(args);
+  return text;
+}
+
+}  // namespace
+
+std::string format_static_equilibrium(const multibody::VehicleModel& model,
+                                      const multibody::StaticEquilibrium& eq,
+                                      multibody::VehicleData& data_at_eq) {
+  const std::array<vehicle::ContactInput, vehicle::kNumCorners> flat_road{};
+  const multibody::EvaluationStatus status =
+      multibody::evaluate(model, data_at_eq, eq.z, multibody::GenVec::Zero(), flat_road,
+                          multibody::EvaluationLevel::kDynamics);
+  if (status != multibody::EvaluationStatus::kOk)
+    throw std::runtime_error(std::string("format_static_equilibrium: evaluation at the static "
+                                         "equilibrium failed: ") +
+                             multibody::to_string(status));
+  const vehicle::VehicleParameters& par = model.parameters();
+
+  std::string out = "Static equilibrium on a flat road (z_dot = 0)\n";
+  out += format("  solver: %s after %d Newton iterations, force residual max|Q_j| = %.3e N\n",
+                eq.converged ? "converged" : "NOT converged", eq.iterations, eq.force_residual);
+  const double roll = eq.z[Coord::kRoll], pitch = eq.z[Coord::kPitch];
+  out += format("  z_CG  = %.6f m\n", eq.z[Coord::kZ]);
+  out += format("  roll  = % .6e rad = % .6f deg\n", roll, roll * kRadToDeg);
+  out += format("  pitch = % .6e rad = % .6f deg (positive = nose down)\n\n", pitch,
+                pitch * kRadToDeg);
+
+  out += format("%-6s %10s %10s %11s %11s %10s %10s %10s %10s\n", "corner", "z_i [m]", "dl [m]",
+                "F_s [N]", "F_z [N]", "r_l [m]", "MR [-]", "a_i [m]", "b_i [m]");
+  double tyre_total = 0.0, tyre_front = 0.0;
+  for (int i = 0; i < vehicle::kNumCorners; ++i) {
+    const multibody::CornerState& cs = data_at_eq.corners[i];
+    const auto dl_row = cs.r.row(CornerIndex::kDl);
+    const double motion_ratio = dl_row[Coord::kZ];
+    out += format("%-6s %10.6f %10.6f %11.2f %11.2f %10.6f %10.6f %10.6f %10.6f\n",
+                  vehicle::kCornerNames[i], eq.z[Coord::wheel_z(i)], cs.strut_length,
+                  cs.strut_force, cs.tyre_force, cs.loaded_radius, motion_ratio,
+                  dl_row[Coord::kRoll] / motion_ratio, dl_row[Coord::kPitch] / motion_ratio);
+    tyre_total += cs.tyre_force;
+    if (vehicle::is_front(i)) tyre_front += cs.tyre_force;
+  }
+  const double weight = par.total_mass() * par.gravity;
+  out += format("\n  total tyre load        %.2f N\n", tyre_total);
+  out += format("  total weight m g       %.2f N (%.3f kg x %.4f m/s^2)\n", weight,
+                par.total_mass(), par.gravity);
+  out += format("  load - weight          %.3e N\n", tyre_total - weight);
+  out += format("  front axle load share  %.2f %%\n",
+                tyre_total > 0.0 ? 100.0 * tyre_front / tyre_total : 0.0);
+  out += format("  force residual         %.3e N\n", eq.force_residual);
+  return out;
+}
+
+void write_kinematics_csv(std::ostream& out,
+                          const std::vector<multibody::CornerTravelPoint>& points) {
+  out << kKinematicsCsvHeader << '\n';
+  for (const multibody::CornerTravelPoint& p : points) {
+    out << format("%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", p.travel,
+                  p.strut_length, p.motion_ratio, p.wheel_rate_ratio, p.roll_lever,
+                  p.pitch_lever, p.wheel_centre_lateral_shift,
+                  p.wheel_centre_longitudinal_shift, p.camber_change);
+  }
+}
+
+}  // namespace ridesense::pipeline

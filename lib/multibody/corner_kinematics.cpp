@@ -174,7 +174,7 @@ CornerVec corner_acceleration_bias(const CornerGeometry& g, const CornerVec& /*x
 }
 
 PositionSolve solve_corner_position(const CornerGeometry& g, const DrivingVec& p, CornerVec* x,
-                                    Eigen::PartialPivLU<CornerJac>* lu, CornerJac* phi_x,
+                                    CornerLu* lu, CornerJac* phi_x,
                                     DrivingJac* phi_p, bool reuse_factorization,
                                     bool refresh_at_solution, double residual_tolerance,
                                     int max_iterations) {
@@ -186,7 +186,7 @@ PositionSolve solve_corner_position(const CornerGeometry& g, const DrivingVec& p
     result.residual = norm;
     if (refresh_at_solution && !have_fresh_jacobian) {
       corner_constraint_jacobians(g, *x, p, phi_x, phi_p);
-      lu->compute(*phi_x);
+      if (!lu->compute(*phi_x)) result.converged = false;  // singular at the solution
     }
     return result;
   };
@@ -209,7 +209,7 @@ PositionSolve solve_corner_position(const CornerGeometry& g, const DrivingVec& p
 
   for (int it = 0; it <= max_iterations; ++it) {
     corner_constraint_jacobians(g, *x, p, phi_x, phi_p);
-    lu->compute(*phi_x);
+    if (!lu->compute(*phi_x)) break;  // singular Phi_x: a locked or degenerate mechanism
     if (norm < residual_tolerance) return finish(true);
     if (it == max_iterations) break;
     const CornerVec step = lu->solve(-phi);

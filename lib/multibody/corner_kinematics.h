@@ -32,8 +32,8 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <Eigen/LU>
 
+#include "math/small_lu.h"
 #include "math/types.h"
 #include "vehicle/parameters.h"
 
@@ -46,6 +46,7 @@ using CornerVec = Eigen::Matrix<double, kCornerCoords, 1>;
 using CornerJac = Eigen::Matrix<double, kCornerCoords, kCornerCoords>;
 using DrivingVec = Eigen::Matrix<double, kCornerDriving, 1>;
 using DrivingJac = Eigen::Matrix<double, kCornerCoords, kCornerDriving>;
+using CornerLu = math::SmallLu<kCornerCoords>;  ///< factorisation of Phi_x
 
 /// Indices into the dependent-coordinate vector x.
 struct CornerIndex {
@@ -102,7 +103,7 @@ struct PositionSolve {
 /// at the solution only if `refresh_at_solution` (needed by the velocity and acceleration
 /// problems).
 PositionSolve solve_corner_position(const CornerGeometry& g, const DrivingVec& p, CornerVec* x,
-                                    Eigen::PartialPivLU<CornerJac>* lu, CornerJac* phi_x,
+                                    CornerLu* lu, CornerJac* phi_x,
                                     DrivingJac* phi_p, bool reuse_factorization = false,
                                     bool refresh_at_solution = true,
                                     double residual_tolerance = 1e-13, int max_iterations = 30);

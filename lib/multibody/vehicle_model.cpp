@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/LU>
 
 #include "multibody/chassis_kinematics.h"
 
@@ -164,7 +163,7 @@ EvaluationStatus evaluate(const VehicleModel& model, VehicleData& data, const Ge
       const Vec3 arm = rot * g.chassis_points[k];  // from the CG to the point, world axes
       const auto block = data.phi_p.middleCols<3>(3 * k);
       phi_p_pz.leftCols<3>() += block;
-      phi_p_pz.middleCols<3>(3).noalias() -= block * (skew(arm) * t_map);
+      phi_p_pz.middleCols<3>(3).noalias() -= block.lazyProduct(skew(arm) * t_map);
       p_dot.segment<3>(3 * k) = r_dot + omega.cross(arm);
       p_ddot_bias.segment<3>(3 * k) = alpha_bias.cross(arm) + omega.cross(omega.cross(arm));
     }
@@ -227,7 +226,7 @@ EvaluationStatus evaluate(const VehicleModel& model, VehicleData& data, const Ge
     v_w(2, zi) = 1.0;
     const Vec3 a_w_bias(cs.x_ddot_bias[I::kWx], cs.x_ddot_bias[I::kWy], 0.0);
     const double mass = axle.suspension.mass + axle.wheel.mass;
-    m.noalias() += mass * v_w.transpose() * v_w;
+    m.noalias() += mass * v_w.transpose().lazyProduct(v_w);
     data.force_velocity.noalias() -= mass * v_w.transpose() * a_w_bias;
     data.force_gravity[zi] -= mass * gravity;
     potential += mass * gravity * z[zi];
@@ -242,7 +241,8 @@ EvaluationStatus evaluate(const VehicleModel& model, VehicleData& data, const Ge
     e_dot_map[2] = cs.r.middleRows<3>(I::kU);
     const Mat3 e_ddot_bias = upright_basis(cs.x_ddot_bias);
     Eigen::Matrix<double, 3, kDof> w_up = Eigen::Matrix<double, 3, kDof>::Zero();
-    for (int k = 0; k < 3; ++k) w_up.noalias() += 0.5 * skew(e_inv.row(k).transpose()) * e_dot_map[k];
+    for (int k = 0; k < 3; ++k)
+      w_up.noalias() += (0.5 * skew(e_inv.row(k).transpose())).lazyProduct(e_dot_map[k]);
     const Vec3 omega_up = w_up * z_dot;
     Vec3 alpha_up_bias = Vec3::Zero();
     for (int k = 0; k < 3; ++k) {
@@ -252,7 +252,7 @@ EvaluationStatus evaluate(const VehicleModel& model, VehicleData& data, const Ge
     }
     const Mat3 rot_up = e * g.design_upright_basis.inverse();
     const Mat3 inertia_up = rot_up * axle.suspension.moments.asDiagonal() * rot_up.transpose();
-    m.noalias() += w_up.transpose() * inertia_up * w_up;
+    m.noalias() += (w_up.transpose().lazyProduct(inertia_up)).lazyProduct(w_up);
     data.force_velocity.noalias() -=
         w_up.transpose() * (inertia_up * alpha_up_bias + omega_up.cross(inertia_up * omega_up));
 
@@ -265,7 +265,7 @@ EvaluationStatus evaluate(const VehicleModel& model, VehicleData& data, const Ge
     const Vec3 alpha_wheel_bias = alpha_up_bias + z_dot[Coord::spin(i)] * u_dot;
     const double i_t = axle.wheel.moments.x(), i_s = axle.wheel.moments.y();
     const Mat3 inertia_wheel = i_t * Mat3::Identity() + (i_s - i_t) * u * u.transpose();
-    m.noalias() += w_wheel.transpose() * inertia_wheel * w_wheel;
+    m.noalias() += (w_wheel.transpose().lazyProduct(inertia_wheel)).lazyProduct(w_wheel);
     data.force_velocity.noalias() -=
         w_wheel.transpose() *
         (inertia_wheel * alpha_wheel_bias + omega_wheel.cross(inertia_wheel * omega_wheel));

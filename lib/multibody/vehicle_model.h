@@ -109,7 +109,7 @@ struct VehicleData {
   Eigen::LDLT<GenMat> mass_factor;
   // Per-corner factorisation of Phi_x, reused by the chord iterations of the next position
   // problem, and scratch Jacobians.
-  std::array<Eigen::PartialPivLU<CornerJac>, vehicle::kNumCorners> lu;
+  std::array<CornerLu, vehicle::kNumCorners> lu;
   std::array<bool, vehicle::kNumCorners> lu_valid{};
   CornerJac phi_x;
   DrivingJac phi_p;

@@ -92,7 +92,7 @@ TEST_P(CornerKinematics, PositionProblemConvergesFromAPerturbedStart) {
   DrivingVec p = design_driving();
   p[DrivingIndex::kWz] += 0.04;  // 4 cm bump travel
   CornerVec x = geometry().design_coordinates;
-  Eigen::PartialPivLU<CornerJac> lu;
+  CornerLu lu;
   CornerJac phi_x;
   DrivingJac phi_p;
   const PositionSolve solve = solve_corner_position(geometry(), p, &x, &lu, &phi_x, &phi_p);

@@ -1,0 +1,79 @@
+// LU factorisation with partial pivoting for small fixed-size systems (the 18x18 position,
+// velocity and acceleration problems of each suspension corner). Eigen's PartialPivLU routes
+// sizes like 18 through its blocked GEMM and triangular kernels, whose packing overhead costs
+// more than the arithmetic at this size; plain loops over a compile-time N are several times
+// faster. Numerically the same algorithm (row pivoting on the largest magnitude).
+#pragma once
+
+#include <array>
+#include <cmath>
+
+#include <Eigen/Core>
+
+namespace ridesense::math {
+
+template <int N>
+class SmallLu {
+ public:
+  using Matrix = Eigen::Matrix<double, N, N, Eigen::RowMajor>;
+
+  /// Factorises a (any storage order). Returns false if a pivot is exactly zero or not finite.
+  template <typename Derived>
+  bool compute(const Eigen::MatrixBase<Derived>& a) {
+    lu_ = a;
+    for (int i = 0; i < N; ++i) perm_[i] = i;
+    for (int k = 0; k < N; ++k) {
+      int pivot = k;
+      double best = std::abs(lu_(k, k));
+      for (int i = k + 1; i < N; ++i) {
+        const double v = std::abs(lu_(i, k));
+        if (v > best) {
+          best = v;
+          pivot = i;
+        }
+      }
+      if (!(best > 0.0) || !std::isfinite(best)) return valid_ = false;
+      if (pivot != k) {
+        lu_.row(k).swap(lu_.row(pivot));
+        std::swap(perm_[k], perm_[pivot]);
+      }
+      const double inv = 1.0 / lu_(k, k);
+      for (int i = k + 1; i < N; ++i) {
+        const double f = lu_(i, k) * inv;
+        lu_(i, k) = f;
+        for (int j = k + 1; j < N; ++j) lu_(i, j) -= f * lu_(k, j);
+      }
+    }
+    return valid_ = true;
+  }
+
+  bool valid() const { return valid_; }
+
+  /// Solves A X = B for X (B: N rows, any number of columns).
+  template <typename Derived>
+  Eigen::Matrix<double, N, Derived::ColsAtCompileTime> solve(const Eigen::MatrixBase<Derived>& b) const {
+    constexpr int C = Derived::ColsAtCompileTime;
+    Eigen::Matrix<double, N, C> x(N, b.cols());
+    for (int i = 0; i < N; ++i) x.row(i) = b.row(perm_[i]);
+    for (int c = 0; c < x.cols(); ++c) {
+      for (int i = 1; i < N; ++i) {
+        double s = x(i, c);
+        for (int j = 0; j < i; ++j) s -= lu_(i, j) * x(j, c);
+        x(i, c) = s;
+      }
+      for (int i = N - 1; i >= 0; --i) {
+        double s = x(i, c);
+        for (int j = i + 1; j < N; ++j) s -= lu_(i, j) * x(j, c);
+        x(i, c) = s / lu_(i, i);
+      }
+    }
+    return x;
+  }
+
+ private:
+  Matrix lu_;
+  std::array<int, N> perm_{};
+  bool valid_ = false;
+};
+
+}  // namespace ridesense::math

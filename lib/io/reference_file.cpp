@@ -224,6 +224,22 @@ ReferenceFile read_reference_file(const std::string& path) {
   f.path = path;
   f.scenario_id = r.string_attribute("/", "scenario_id");
   f.seed = r.uint_attribute("/", "seed");
+  f.scenario.id = f.scenario_id;
+  f.scenario.speed = r.double_attribute("/", "speed_mps");
+  f.scenario.height = r.double_attribute("/", "height_m");
+  f.scenario.length = r.double_attribute("/", "length_m");
+  f.scenario.obstacle_time = r.double_attribute("/", "obstacle_time_s");
+  f.scenario.duration = r.double_attribute("/", "duration_s");
+  f.wheelbase = r.double_attribute("/", "wheelbase_m");
+  const std::string shape = r.string_attribute("/", "shape");
+  const std::string side = r.string_attribute("/", "side");
+  bool shape_ok = false, side_ok = false;
+  for (auto v : {vehicle::ObstacleShape::kFlat, vehicle::ObstacleShape::kBump, vehicle::ObstacleShape::kPothole})
+    if (shape == vehicle::to_string(v)) f.scenario.shape = v, shape_ok = true;
+  for (auto v : {vehicle::ObstacleSide::kBoth, vehicle::ObstacleSide::kLeft, vehicle::ObstacleSide::kRight})
+    if (side == vehicle::to_string(v)) f.scenario.side = v, side_ok = true;
+  if (!shape_ok || !side_ok)
+    throw Hdf5Error(path, "/", "unknown shape '" + shape + "' or side '" + side + "'");
   f.truth_time = r.read_table("/truth/time", 1, 0, {"t"});
   const std::size_t n = f.truth_time.rows;
   f.z = r.read_table("/truth/z", 7, n, kRideColumns);

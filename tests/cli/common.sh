@@ -4,7 +4,8 @@
 #
 # Arguments of every test script: <path to mbsim> <repository root>.
 # Sets MBSIM, ROOT, TMP (a private mktemp -d folder, removed on exit unless KEEP_TMP=1) and PY
-# (Debian's /usr/bin/python3, the one with h5py; the python3 on PATH may lack it).
+# (Debian's /usr/bin/python3, the one with h5py; the python3 on PATH may lack it; override with
+# RIDESENSE_PYTHON=/path/to/python3, e.g. to try the skip paths).
 # A failed assertion prints "FAIL: <test>: <what was expected and what happened>" to stderr and
 # exits 1. SKIP_CODE (77) is what a test exits with when a dependency is missing; CMake maps it
 # to "skipped" through the SKIP_RETURN_CODE property.
@@ -16,7 +17,8 @@ fi
 MBSIM=$(readlink -f "$1")
 ROOT=$(readlink -f "$2")
 TEST_NAME=$(basename "$0" .sh)
-PY=/usr/bin/python3
+PY=${RIDESENSE_PYTHON:-/usr/bin/python3}
+# shellcheck disable=SC2034  # used by the scripts that source this file
 readonly SKIP_CODE=77
 [[ -x $MBSIM ]] || { echo "FAIL: $TEST_NAME: mbsim binary '$1' is not executable" >&2; exit 1; }
 [[ -f $ROOT/configs/vehicle.yaml ]] || { echo "FAIL: $TEST_NAME: '$2' is not the repository root" >&2; exit 1; }
@@ -55,7 +57,9 @@ run_capture() {
   local dir=$1
   shift
   mkdir -p "$dir"
+  # shellcheck disable=SC2034  # RC is read by the caller
   RC=0
+  # shellcheck disable=SC2034  # RC is read by the caller
   "$@" >"$dir/stdout" 2>"$dir/stderr" || RC=$?
 }
 

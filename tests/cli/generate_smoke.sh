@@ -38,6 +38,8 @@ expect_contains "$(cat "$TMP/summary/stdout")" "3 file(s), 0 unreadable or incom
 
 note "rerun: everything up to date"
 inode_before=$(stat -c '%i %Y' "$OUT"/*.h5)
+declare -A inode_of
+for f in "$OUT"/*.h5; do inode_of[$f]=$(stat -c '%i' "$f"); done
 gen
 expect_contains "$SUMMARY" "skipped: 3" "rerun summary"
 expect_contains "$SUMMARY" "done: 0" "rerun summary"
@@ -47,9 +49,10 @@ note "--force"
 gen --force
 expect_contains "$SUMMARY" "done: 3" "--force summary"
 expect_files "--force"
+# A rewrite goes through <id>.h5.tmp and a rename, so each file is a new inode (the old one is
+# freed only by that file's own rename, so a file cannot get its own old inode back).
 for f in "$OUT"/*.h5; do
-  # A rewrite goes through <id>.h5.tmp and a rename, so the file is a new inode.
-  [[ " $inode_before " != *" $(stat -c '%i' "$f") "* ]] || fail "--force: $f was not rewritten"
+  [[ ${inode_of[$f]} != "$(stat -c '%i' "$f")" ]] || fail "--force: $f was not rewritten (same inode)"
 done
 
 note "--gyroscope-noise-scale 0.5: a different input, so regenerated"
@@ -61,6 +64,16 @@ expect_contains "$SUMMARY" "skipped: 3" "second run with --gyroscope-noise-scale
 
 run_capture "$TMP/summary" "$MBSIM" summary "$OUT"
 expect_rc 0 "$RC" "mbsim summary $OUT after regeneration" "$TMP/summary"
+
+# mbsim summary exits 0 only if every *.h5 is complete and readable: a truncated copy fails it.
+mkdir -p "$TMP/truncated"
+f=$OUT/flat_v5.0.h5
+head -c $(($(stat -c %s "$f") / 2)) "$f" >"$TMP/truncated/flat_v5.0.h5"
+cp "$OUT/bump_v10.0_h0.05_l1.00_both.h5" "$TMP/truncated/"
+run_capture "$TMP/summary_trunc" "$MBSIM" summary "$TMP/truncated"
+[[ $RC != 0 ]] || fail "mbsim summary on a folder with a truncated *.h5: expected a non-zero exit, got 0"
+expect_contains "$(cat "$TMP/summary_trunc/stdout")" "2 file(s), 1 unreadable or incomplete" \
+  "mbsim summary on a truncated file"
 
 if ! have_python_modules h5py numpy; then
   echo "NOTE: $PY with h5py and numpy not available: file contents not checked (SKIPPED part)"

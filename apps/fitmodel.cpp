@@ -1,0 +1,172 @@
+// fitmodel: the reduced-order 7-dof ride model fitted from the multibody model (paper section 3).
+//   fitmodel fit       coefficients -> models/reduced.yaml (+ samples CSV for scripts/plot_fit.py)
+//   fitmodel openloop  the reduced model against every reference run: the paper's Table 6
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "io/config_loader.h"
+#include "io/hdf5_file.h"
+#include "io/reduced_model_file.h"
+#include "io/reference_file.h"
+#include "pipeline/generate.h"
+#include "pipeline/openloop.h"
+#include "reduced/fit.h"
+
+namespace {
+
+using namespace ridesense;
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+
+void write_samples_csv(const std::string& path, const reduced::FitResult& fit) {
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path().empty()
+                                          ? std::filesystem::path(".")
+                                          : std::filesystem::path(path).parent_path());
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error(path + ": cannot write");
+    out << "corner,travel_m,strut_length_m,quantity,multibody,polynomial\n";
+    char line[256];
+    for (const auto& s : fit.samples) {
+      std::snprintf(line, sizeof line, "%s,%.17g,%.17g,%s,%.17g,%.17g\n",
+                    vehicle::kCornerNames[s.corner], s.travel, s.strut_length, s.quantity.c_str(),
+                    s.multibody, s.polynomial);
+      out << line;
+    }
+    if (!out.flush()) throw std::runtime_error(path + ": write failed");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "fitmodel: polynomial surrogates of the 14-dof multibody model for the reduced 7-dof ride "
+      "model (ISA Transactions 172 (2026) 83-104, section 3), and its open-loop validation "
+      "(Table 6)."};
+  app.require_subcommand(1);
+  std::string vehicle_path = "configs/vehicle.yaml";
+  std::string model_path = "models/reduced.yaml";
+
+  auto* fit = app.add_subcommand(
+      "fit",
+      "Fit every coefficient from the multibody model (static equilibrium, Q_g, lever arms, "
+      "motion-ratio and inverse-mass polynomials from isolated deflection changes with the "
+      "chassis held, the constraint surrogate f* over an extended domain) and write the model.");
+  reduced::FitOptions options;
+  std::string samples_path = "results/fit/samples.csv";
+  fit->add_option("--vehicle", vehicle_path, "vehicle config")->capture_default_str();
+  fit->add_option("-o,--out", model_path, "model file to write")->capture_default_str();
+  fit->add_option("--samples", samples_path, "CSV of multibody samples vs polynomials (for scripts/plot_fit.py); empty = none")->capture_default_str();
+  fit->add_option("--travel-min", options.travel_min, "lowest isolated wheel travel [m]")->capture_default_str();
+  fit->add_option("--travel-max", options.travel_max, "highest isolated wheel travel [m]")->capture_default_str();
+  fit->add_option("--travel-points", options.travel_points, "points of each corner sweep")->capture_default_str();
+  fit->add_option("--constraint-samples", options.constraint_samples, "samples of the f* domain")->capture_default_str();
+  fit->add_option("--constraint-heave", options.constraint_heave, "f* domain half-width of z_CG [m]")->capture_default_str();
+  fit->add_option("--constraint-roll", options.constraint_roll, "f* domain half-width of roll [rad]")->capture_default_str();
+  fit->add_option("--constraint-pitch", options.constraint_pitch, "f* domain half-width of pitch [rad]")->capture_default_str();
+  fit->add_option("--constraint-wheel", options.constraint_wheel, "f* domain half-width of z_i [m]")->capture_default_str();
+  fit->add_option("--seed", options.seed, "seed of the f* samples")->capture_default_str();
+
+  auto* ol = app.add_subcommand(
+      "openloop",
+      "Drive the reduced model with the true road input of every reference run and compare with "
+      "the reference: RMSE and max abs error of z_CG, roll, pitch, strut length and loaded radius "
+      "(mean over corners); mean, std, max over runs beside the paper's Table 6.");
+  pipeline::OpenLoopOptions ol_options;
+  ol_options.data_dir = "data/reference";
+  ol_options.output_dir = "results/openloop";
+  ol_options.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::string paper_path = "configs/paper_tables.yaml";
+  bool allow_mismatch = false, no_trajectories = false;
+  ol->add_option("--model", model_path, "reduced model file")->capture_default_str();
+  ol->add_option("--vehicle", vehicle_path, "vehicle config the model must come from")->capture_default_str();
+  ol->add_option("--data", ol_options.data_dir, "folder of reference files")->capture_default_str();
+  ol->add_option("-o,--out", ol_options.output_dir, "output folder")->capture_default_str();
+  ol->add_option("--paper", paper_path, "the paper's numbers")->capture_default_str();
+  ol->add_option("-j,--jobs", ol_options.jobs, "runs in parallel")->capture_default_str()->check(CLI::PositiveNumber);
+  ol->add_flag("--allow-vehicle-mismatch", allow_mismatch, "use a model fitted from another vehicle config");
+  ol->add_flag("--no-trajectories", no_trajectories, "do not write per-run open-loop files");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*fit) {
+      const io::LoadedVehicle vehicle = io::load_vehicle(vehicle_path);
+      pipeline::check_vehicle_assembles(vehicle);
+      const auto t0 = std::chrono::steady_clock::now();
+      const multibody::VehicleModel model(vehicle.parameters);
+      const reduced::FitResult result = reduced::fit_reduced_model(model, options);
+      io::FitProvenance prov;
+      prov.vehicle_path = vehicle_path;
+      prov.vehicle_hash = vehicle.hash;
+      prov.tool_version = io::kToolVersion;
+      prov.travel_min = options.travel_min;
+      prov.travel_max = options.travel_max;
+      prov.travel_points = options.travel_points;
+      prov.constraint_heave = options.constraint_heave;
+      prov.constraint_roll = options.constraint_roll;
+      prov.constraint_pitch = options.constraint_pitch;
+      prov.constraint_wheel = options.constraint_wheel;
+      prov.constraint_samples = options.constraint_samples;
+      prov.constraint_seed = options.seed;
+      for (int i = 0; i < 4; ++i) {
+        const auto& r = result.residuals[i];
+        auto& p = prov.residuals[i];
+        p.motion_ratio_rms = r.motion_ratio_rms;
+        p.motion_ratio_max = r.motion_ratio_max;
+        p.inverse_mass_rms = r.inverse_mass_rms;
+        p.inverse_mass_max = r.inverse_mass_max;
+        p.constraint_rms = r.constraint_rms;
+        p.constraint_max = r.constraint_max;
+      }
+      io::write_reduced_model_file(model_path, result.parameters, prov);
+      if (!samples_path.empty()) write_samples_csv(samples_path, result);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf("fitmodel: wrote %s (vehicle hash %s) in %.2f s\n", model_path.c_str(), vehicle.hash.c_str(), wall);
+      std::printf("%-6s %10s %10s %10s %10s %12s %12s\n", "corner", "dl_st [m]", "a_i [m]", "b_i [m]", "MR_st",
+                  "MR rms res", "f* rms [m]");
+      for (int i = 0; i < 4; ++i) {
+        const auto& c = result.parameters.corners[i];
+        std::printf("%-6s %10.5f %10.5f %10.5f %10.5f %12.2e %12.2e\n", vehicle::kCornerNames[i],
+                    c.strut_length_static, c.roll_lever, c.pitch_lever, c.motion_ratio.c0,
+                    result.residuals[i].motion_ratio_rms, result.residuals[i].constraint_rms);
+      }
+      return 0;
+    }
+    if (*ol) {
+      const io::ReducedModelFile file = io::read_reduced_model_file(model_path);
+      const io::LoadedVehicle vehicle = io::load_vehicle(vehicle_path);
+      io::check_model_matches_vehicle(file, vehicle, allow_mismatch);
+      ol_options.write_trajectories = !no_trajectories;
+      const reduced::ReducedModel model(file.parameters);
+      const auto t0 = std::chrono::steady_clock::now();
+      const pipeline::Table6 table = pipeline::run_open_loop_validation(model, ol_options);
+      pipeline::write_table6(table, paper_path, ol_options.output_dir);
+      std::cout << pipeline::format_table6(table, paper_path);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf("\nfitmodel openloop: %zu runs in %.2f s; wrote %s/table6.{md,csv,json} and runs.csv\n",
+                  table.runs.size(), wall, ol_options.output_dir.c_str());
+      return 0;
+    }
+  } catch (const io::ConfigError& e) {
+    std::cerr << "fitmodel: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "fitmodel: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const io::Hdf5Error& e) {
+    std::cerr << "fitmodel: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "fitmodel: " << e.what() << "\n";
+    return kExitFailed;
+  }
+  return 0;
+}

@@ -1,0 +1,195 @@
+#include "io/paper_tables.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <map>
+#include <set>
+#include <utility>
+
+#include "io/config_error.h"
+#include "io/config_loader.h"
+#include "io/yaml_reader.h"
+
+namespace ridesense::io {
+
+// Every node of the document by its key path; the YAML tree itself is not kept, so lookups are
+// plain reads of standard containers (no yaml-cpp node access after load, none of its
+// operator[] pitfalls).
+struct PaperTables::Entries {
+  enum class Kind { kMap, kSequence, kScalar, kNull };
+  struct Entry {
+    Kind kind = Kind::kNull;
+    int line = 0;
+    std::string shown;                  // describe() of the node, for messages
+    std::string scalar;                 // kScalar: its text
+    std::optional<double> value;        // kScalar: the number, if it is a plain finite decimal
+    std::vector<std::string> keys;      // kMap: keys in file order
+    std::size_t size = 0;               // kSequence: number of items
+  };
+
+  std::string source;
+  std::map<std::string, Entry> by_path;
+
+  const Entry* find(const std::string& path) const {
+    const auto found = by_path.find(path);
+    return found == by_path.end() ? nullptr : &found->second;
+  }
+
+  [[noreturn]] void fail(const std::string& path, const Entry& entry, const std::string& problem,
+                         const std::string& expected) const {
+    throw ConfigError(source, entry.line, path.empty() ? kDocumentKeyPath : path, problem,
+                      entry.shown, expected);
+  }
+};
+
+namespace {
+
+using Entries = PaperTables::Entries;
+using Kind = Entries::Kind;
+
+std::string child_path(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+std::string item_path(const std::string& parent, std::size_t index) {
+  return parent + "[" + std::to_string(index) + "]";
+}
+
+/// Adds `node` at `path` and everything below it.
+void flatten(const YAML::Node& node, const std::string& path, Entries& entries) {
+  Entries::Entry entry;
+  entry.line = line_of(node);
+  entry.shown = describe(node);
+  const Location where{entries.source, entry.line, path.empty() ? kDocumentKeyPath : path};
+
+  switch (node.Type()) {
+    case YAML::NodeType::Map: {
+      entry.kind = Kind::kMap;
+      std::set<std::string> seen;
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        const YAML::Node& key = it->first;
+        if (!key.IsScalar() || key.Scalar().empty()) {
+          Location{entries.source, line_of(key), where.path}.fail(
+              "a key is not a non-empty scalar", describe(key), "a name");
+        }
+        const std::string& name = key.Scalar();
+        const Location key_where{entries.source, line_of(key), child_path(path, name)};
+        if (name.find_first_of(".[]") != std::string::npos) {
+          key_where.fail("key cannot be addressed by a dotted key path", '"' + name + '"',
+                         "a key without '.', '[' or ']'");
+        }
+        if (!seen.insert(name).second) {
+          key_where.fail("duplicate key", name, "each key once per map");
+        }
+        entry.keys.push_back(name);
+        flatten(it->second, child_path(path, name), entries);
+      }
+      break;
+    }
+    case YAML::NodeType::Sequence:
+      entry.kind = Kind::kSequence;
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        flatten(*it, item_path(path, entry.size++), entries);
+      }
+      break;
+    case YAML::NodeType::Scalar:
+      entry.kind = Kind::kScalar;
+      entry.scalar = node.Scalar();
+      try {
+        entry.value = read_double(node, where);  // strict: plain, decimal, finite
+      } catch (const ConfigError&) {
+        entry.value.reset();  // a word or a quoted string: text, not a number
+      }
+      break;
+    case YAML::NodeType::Null:
+    case YAML::NodeType::Undefined:
+      entry.kind = Kind::kNull;
+      break;
+  }
+  entries.by_path.emplace(path, std::move(entry));
+}
+
+/// The numbers of the sequence at `path` (present); `expected` describes what was asked for.
+std::vector<double> sequence_numbers(const Entries& entries, const std::string& path,
+                                     const Entries::Entry& entry, std::size_t required_size,
+                                     const std::string& expected) {
+  if (entry.kind != Kind::kSequence || entry.size == 0 ||
+      (required_size != 0 && entry.size != required_size)) {
+    entries.fail(path, entry, "not " + expected, expected);
+  }
+  std::vector<double> values;
+  values.reserve(entry.size);
+  for (std::size_t i = 0; i < entry.size; ++i) {
+    const std::string item = item_path(path, i);
+    const Entries::Entry* found = entries.find(item);
+    if (found == nullptr || !found->value) {
+      entries.fail(item, found ? *found : entry, "not a number", "a finite number");
+    }
+    values.push_back(*found->value);
+  }
+  return values;
+}
+
+}  // namespace
+
+PaperTables::PaperTables(std::shared_ptr<const Entries> entries) : entries_(std::move(entries)) {}
+
+PaperTables PaperTables::load(const std::string& path) {
+  return load_from_string(read_config_file(path), path);
+}
+
+PaperTables PaperTables::load_from_string(const std::string& text,
+                                          const std::string& display_name) {
+  const YAML::Node root = parse_yaml(text, display_name);
+  if (!root.IsMap()) {
+    throw ConfigError(display_name, line_of(root), kDocumentKeyPath, "the document is not a map",
+                      describe(root), "a map of tables (table1_hardpoints_mm: ...)");
+  }
+  auto entries = std::make_shared<Entries>();
+  entries->source = display_name;
+  flatten(root, "", *entries);
+  return PaperTables(std::move(entries));
+}
+
+const std::string& PaperTables::source() const { return entries_->source; }
+
+bool PaperTables::has(const std::string& key_path) const {
+  return entries_->find(key_path) != nullptr;
+}
+
+std::optional<std::array<double, 3>> PaperTables::triple(const std::string& key_path) const {
+  const Entries::Entry* entry = entries_->find(key_path);
+  if (entry == nullptr) return std::nullopt;
+  const std::vector<double> values = sequence_numbers(
+      *entries_, key_path, *entry, 3, "a [mean, std, max] triple (a sequence of 3 numbers)");
+  return std::array<double, 3>{values[0], values[1], values[2]};
+}
+
+std::optional<std::vector<double>> PaperTables::numbers(const std::string& key_path) const {
+  const Entries::Entry* entry = entries_->find(key_path);
+  if (entry == nullptr) return std::nullopt;
+  return sequence_numbers(*entries_, key_path, *entry, 0, "a non-empty sequence of numbers");
+}
+
+std::optional<double> PaperTables::number(const std::string& key_path) const {
+  const Entries::Entry* entry = entries_->find(key_path);
+  if (entry == nullptr) return std::nullopt;
+  if (!entry->value) entries_->fail(key_path, *entry, "not a number", "a finite number");
+  return entry->value;
+}
+
+std::optional<std::string> PaperTables::text(const std::string& key_path) const {
+  const Entries::Entry* entry = entries_->find(key_path);
+  if (entry == nullptr) return std::nullopt;
+  if (entry->kind != Kind::kScalar) entries_->fail(key_path, *entry, "not a scalar", "a text");
+  return entry->scalar;
+}
+
+std::optional<std::vector<std::string>> PaperTables::keys(const std::string& key_path) const {
+  const Entries::Entry* entry = entries_->find(key_path);
+  if (entry == nullptr) return std::nullopt;
+  if (entry->kind != Kind::kMap) entries_->fail(key_path, *entry, "not a map", "a map");
+  return entry->keys;
+}
+
+}  // namespace ridesense::io

@@ -1,0 +1,26 @@
+# End-to-end tests of the command-line tools: one bash script per test in tests/cli/, run as
+#   bash tests/cli/<name>.sh <path to mbsim> <repository root>
+# and registered as ctest `cli_<name>` (label `cli`). tests/cli/common.sh holds their shared
+# helpers and is not a test. A script exits 0 (pass), 77 (skipped: a dependency such as
+# /usr/bin/python3 + h5py is missing) or anything else (fail). See docs/testing.md.
+if(NOT RIDESENSE_BUILD_TESTS)
+  return()
+endif()
+
+set(ridesense_cli_tests
+  help
+  bad_inputs
+  generate_smoke
+  interrupt
+  static_kinematics
+  plot
+)
+
+foreach(name ${ridesense_cli_tests})
+  add_test(NAME cli_${name}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${name}.sh $<TARGET_FILE:mbsim> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_${name} PROPERTIES
+    TIMEOUT 120
+    SKIP_RETURN_CODE 77
+    LABELS cli)
+endforeach()

@@ -9,6 +9,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli_common.h"
+
 #include "io/config_loader.h"
 #include "io/hdf5_file.h"
 #include "io/reduced_model_file.h"
@@ -95,7 +97,7 @@ int main(int argc, char** argv) {
   ol->add_flag("--allow-vehicle-mismatch", allow_mismatch, "use a model fitted from another vehicle config");
   ol->add_flag("--no-trajectories", no_trajectories, "do not write per-run open-loop files");
 
-  CLI11_PARSE(app, argc, argv);
+  if (const int status = apps::parse_command_line(app, "fitmodel", argc, argv); status >= 0) return status;
   try {
     if (*fit) {
       const io::LoadedVehicle vehicle = io::load_vehicle(vehicle_path);

@@ -13,6 +13,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli_common.h"
+
 #include "io/config_loader.h"
 #include "io/hdf5_file.h"
 #include "io/reference_file.h"
@@ -123,7 +125,7 @@ int main(int argc, char** argv) {
   std::string folder = "data/reference";
   sum->add_option("folder", folder, "dataset folder")->capture_default_str();
 
-  CLI11_PARSE(app, argc, argv);
+  if (const int status = apps::parse_command_line(app, "mbsim", argc, argv); status >= 0) return status;
   try {
     if (*gen) {
       const io::LoadedVehicle vehicle = io::load_vehicle(vehicle_path);

@@ -80,10 +80,16 @@ RunOutcome run_one(const multibody::VehicleModel& model, const io::LoadedVehicle
 std::string GenerateOptions::validate() const {
   if (output_dir.empty()) return "--out: an output folder is required";
   if (jobs < 1) return "--jobs: must be >= 1 (got " + std::to_string(jobs) + ")";
-  auto scale_ok = [](double s) { return std::isfinite(s) && s >= 0.0; };
-  if (!scale_ok(noise.accelerometer)) return "--accelerometer-noise-scale: must be a finite number >= 0";
-  if (!scale_ok(noise.gyroscope)) return "--gyroscope-noise-scale: must be a finite number >= 0";
-  if (!scale_ok(noise.deflection)) return "--deflection-noise-scale: must be a finite number >= 0";
+  auto check_scale = [](const char* flag, double s) -> std::string {
+    if (std::isfinite(s) && s >= 0.0) return {};
+    char b[160];
+    std::snprintf(b, sizeof b, "%s: must be a finite number >= 0 (got %g)", flag, s);
+    return b;
+  };
+  for (const std::string& r : {check_scale("--accelerometer-noise-scale", noise.accelerometer),
+                               check_scale("--gyroscope-noise-scale", noise.gyroscope),
+                               check_scale("--deflection-noise-scale", noise.deflection)})
+    if (!r.empty()) return r;
   return {};
 }
 

@@ -167,12 +167,7 @@ expect_contains "$MSG" "no_such_id" "only_unknown_id: value"
 
 expect_bad negative_noise_scale - - --gyroscope-noise-scale - -- --gyroscope-noise-scale -0.5
 expect_contains "$MSG" ">= 0" "negative_noise_scale: expectation"
-if [[ $MSG != *"-0.5"* ]]; then
-  # KNOWN MBSIM BUG (minor): the message gives the key and the expectation but not the value,
-  # unlike --jobs ("(got 0)") and every config error.
-  known_bug "mbsim generate --gyroscope-noise-scale -0.5: expected the message to show the value" \
-    "(got -0.5), got: $MSG"
-fi
+expect_contains "$MSG" "got -0.5" "negative_noise_scale: value"
 
 # A value the option parser (CLI11) cannot convert: also bad input.
 run_capture "$TMP/jobs_word" "$MBSIM" generate --vehicle "$VEH" --sensors "$SEN" --scenarios "$SCN" \
@@ -181,10 +176,7 @@ run_capture "$TMP/jobs_word" "$MBSIM" generate --vehicle "$VEH" --sensors "$SEN"
 [[ $(count_files "$TMP/jobs_word/out" '*.h5') == 0 ]] || fail "mbsim generate --jobs many wrote *.h5"
 lines=$(awk 'END { print NR }' "$TMP/jobs_word/stderr")
 if [[ $RC != 2 || $lines != 1 || $(head -n1 "$TMP/jobs_word/stderr") != "mbsim: "* ]]; then
-  # KNOWN MBSIM BUG: command-line parse errors go through CLI11's own exit path (CLI11_PARSE):
-  # status 104-109 and a two-line message without the "mbsim: " prefix, not the documented
-  # "exit 2, one line starting with mbsim: ".
-  known_bug "mbsim generate --jobs many: expected exit 2 and one line starting with 'mbsim: '," \
+  fail "mbsim generate --jobs many: expected exit 2 and one line starting with 'mbsim: '," \
     "got exit $RC and $lines line(s): $(tr '\n' '|' <"$TMP/jobs_word/stderr")"
 fi
 

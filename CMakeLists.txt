@@ -64,7 +64,7 @@ function(ridesense_add_tests_in folder)
   endforeach()
 endfunction()
 
-foreach(layer math vehicle multibody reduced evaluation io pipeline)
+foreach(layer math vehicle multibody reduced estimation evaluation io pipeline)
   add_subdirectory(lib/${layer})
 endforeach()
 add_subdirectory(apps)

@@ -219,7 +219,9 @@ const std::vector<double>& GroupedValues::values(const std::string& group) const
   const Group* found = find(group);
   if (found == nullptr) {
     std::string known;
-    for (const Group& existing : groups_) known += (known.empty() ? "\"" : ", \"") + existing.label + "\"";
+    for (const Group& existing : groups_) {
+      known += (known.empty() ? "\"" : ", \"") + existing.label + "\"";
+    }
     fail("GroupedValues", "no group \"" + group + "\" (groups: " +
                               (known.empty() ? std::string("none") : known) + ")");
   }
@@ -232,7 +234,9 @@ Aggregate GroupedValues::aggregate(const std::string& group) const {
 
 Aggregate GroupedValues::aggregate_all() const {
   std::vector<double> all;
-  for (const Group& group : groups_) all.insert(all.end(), group.values.begin(), group.values.end());
+  for (const Group& group : groups_) {
+    all.insert(all.end(), group.values.begin(), group.values.end());
+  }
   return evaluation::aggregate(all);
 }
 

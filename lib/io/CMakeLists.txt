@@ -6,7 +6,7 @@ add_library(ridesense_io ${sources})
 add_library(ridesense::io ALIAS ridesense_io)
 target_compile_features(ridesense_io PUBLIC cxx_std_17)
 target_link_libraries(ridesense_io
-  PUBLIC ridesense::multibody ridesense::reduced ridesense::evaluation
+  PUBLIC ridesense::multibody ridesense::reduced ridesense::estimation ridesense::evaluation
   PRIVATE yaml-cpp HDF5::HDF5)
 ridesense_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR} LIBS ridesense::io yaml-cpp HDF5::HDF5)
 target_compile_definitions(ridesense_io PUBLIC RIDESENSE_VERSION="${PROJECT_VERSION}")

@@ -67,7 +67,10 @@ void flatten(const YAML::Node& node, const std::string& path, Entries& entries) 
       entry.kind = Kind::kMap;
       std::set<std::string> seen;
       for (auto it = node.begin(); it != node.end(); ++it) {
-        const YAML::Node& key = it->first;
+        // Copies: the iterator's operator-> returns a temporary proxy, a reference into it would
+        // dangle. Nodes are handles, copying them is cheap.
+        const YAML::Node key = it->first;
+        const YAML::Node value = it->second;
         if (!key.IsScalar() || key.Scalar().empty()) {
           Location{entries.source, line_of(key), where.path}.fail(
               "a key is not a non-empty scalar", describe(key), "a name");
@@ -82,7 +85,7 @@ void flatten(const YAML::Node& node, const std::string& path, Entries& entries) 
           key_where.fail("duplicate key", name, "each key once per map");
         }
         entry.keys.push_back(name);
-        flatten(it->second, child_path(path, name), entries);
+        flatten(value, child_path(path, name), entries);
       }
       break;
     }
@@ -109,13 +112,14 @@ void flatten(const YAML::Node& node, const std::string& path, Entries& entries) 
   entries.by_path.emplace(path, std::move(entry));
 }
 
-/// The numbers of the sequence at `path` (present); `expected` describes what was asked for.
+/// The numbers of the sequence at `path` (present); `problem` and `expected` say what was
+/// asked for.
 std::vector<double> sequence_numbers(const Entries& entries, const std::string& path,
                                      const Entries::Entry& entry, std::size_t required_size,
-                                     const std::string& expected) {
+                                     const std::string& problem, const std::string& expected) {
   if (entry.kind != Kind::kSequence || entry.size == 0 ||
       (required_size != 0 && entry.size != required_size)) {
-    entries.fail(path, entry, "not " + expected, expected);
+    entries.fail(path, entry, problem, expected);
   }
   std::vector<double> values;
   values.reserve(entry.size);
@@ -161,14 +165,15 @@ std::optional<std::array<double, 3>> PaperTables::triple(const std::string& key_
   const Entries::Entry* entry = entries_->find(key_path);
   if (entry == nullptr) return std::nullopt;
   const std::vector<double> values = sequence_numbers(
-      *entries_, key_path, *entry, 3, "a [mean, std, max] triple (a sequence of 3 numbers)");
+      *entries_, key_path, *entry, 3, "not a triple", "[mean, std, max], a sequence of 3 numbers");
   return std::array<double, 3>{values[0], values[1], values[2]};
 }
 
 std::optional<std::vector<double>> PaperTables::numbers(const std::string& key_path) const {
   const Entries::Entry* entry = entries_->find(key_path);
   if (entry == nullptr) return std::nullopt;
-  return sequence_numbers(*entries_, key_path, *entry, 0, "a non-empty sequence of numbers");
+  return sequence_numbers(*entries_, key_path, *entry, 0, "not a list of numbers",
+                          "a non-empty sequence of numbers");
 }
 
 std::optional<double> PaperTables::number(const std::string& key_path) const {

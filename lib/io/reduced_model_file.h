@@ -67,7 +67,8 @@ struct ReducedModelFile {
 /// of read_reduced_model_file and compared bit for bit with `parameters`/`provenance`.
 /// Throws std::invalid_argument if the model would not pass those checks (e.g. a non-finite
 /// coefficient, a mass matrix that is not positive definite; the message holds the ConfigError),
-/// std::runtime_error naming the path if the file cannot be written (no .tmp is left behind).
+/// std::runtime_error naming the path if the file cannot be written (no .tmp is left behind),
+/// std::logic_error if the text does not read back bit for bit (an internal error).
 void write_reduced_model_file(const std::string& path,
                               const reduced::ReducedModelParameters& parameters,
                               const FitProvenance& provenance);

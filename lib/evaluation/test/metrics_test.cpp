@@ -23,7 +23,8 @@ std::vector<double> ride_signal(std::size_t n, double static_value) {
   std::vector<double> signal(n);
   for (std::size_t k = 0; k < n; ++k) {
     const double t = 1e-3 * static_cast<double>(k);
-    signal[k] = static_value + 0.01 * std::sin(2 * kPi * 1.3 * t) + 0.003 * std::cos(2 * kPi * 7 * t);
+    signal[k] =
+        static_value + 0.01 * std::sin(2 * kPi * 1.3 * t) + 0.003 * std::cos(2 * kPi * 7 * t);
   }
   return signal;
 }

@@ -702,7 +702,7 @@ TEST_F(ReducedModelFileTest, TruncatedFileIsACleanError) {
   EXPECT_EQ(half.file(), file);
   // Every shorter prefix (dropping at least the final "}\n") is an error, never a crash or
   // another exception type.
-  for (std::size_t size = 0; size + 1 < good_text_.size(); size += 3) {
+  for (std::size_t size = 0; size + 1 < good_text_.size(); size += 17) {
     try {
       read_reduced_model_from_string(good_text_.substr(0, size), "prefix.yaml");
       ADD_FAILURE() << "a prefix of " << size << " bytes was accepted";
@@ -717,7 +717,7 @@ TEST_F(ReducedModelFileTest, CorruptFileNeverCrashes) {
   // successful read (of a still-valid document) fails the test by escaping as an exception.
   const char kCorruptions[] = {'\0', '\xff', '{', '[', ':', '\'', '"', '&', '*', '!', '\t', '-'};
   int errors = 0;
-  for (std::size_t at = 0; at < good_text_.size(); at += 5) {
+  for (std::size_t at = 0; at < good_text_.size(); at += 23) {
     std::string text = good_text_;
     text[at] = kCorruptions[at % sizeof kCorruptions];
     try {

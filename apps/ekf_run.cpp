@@ -1,0 +1,96 @@
+// ekf-run: the 30-state EKF (paper section 4) in one or both sensor configurations over a
+// reference file or folder; estimate files and the RMSE tables beside the paper's Tables 10-11.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.h"
+#include "io/config_loader.h"
+#include "io/hdf5_file.h"
+#include "io/reduced_model_file.h"
+#include "io/tuning_file.h"
+#include "pipeline/ekf_run.h"
+
+int main(int argc, char** argv) {
+  using namespace ridesense;
+  CLI::App app{
+      "ekf-run: the extended Kalman filter of ISA Transactions 172 (2026) 83-104, section 4: "
+      "30 states (eq. 53), 1 ms forward-Euler time update on the reduced model, measurement update "
+      "at 250 Hz. Estimator 'imu' (1): accelerometer y/z, gyroscope x/y, z_CG dummy, constraint "
+      "and contact-height dummies; 'imu+deflection' (2) adds the four strut lengths. Writes "
+      "<out>/<estimator>/<scenario>.h5 and prints the RMSE beside Tables 10-11."};
+  std::string model_path = "models/reduced.yaml", tuning_path = "models/tuning.yaml";
+  std::string paper = "configs/paper_tables.yaml";
+  std::vector<std::string> inputs = {"data/reference"};
+  pipeline::EkfRunOptions options;
+  options.output_dir = "results";
+  options.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::string estimator = "both";
+  bool allow_mismatch = false, quiet = false, no_files = false;
+  double noise_scale = 1.0;
+  app.add_option("inputs", inputs, "reference files or folders")->capture_default_str();
+  app.add_option("--model", model_path, "reduced model")->capture_default_str();
+  app.add_option("--tuning", tuning_path, "tuning file (tuneq)")->capture_default_str();
+  app.add_option("--estimator", estimator, "imu, imu+deflection or both")->capture_default_str()
+      ->check(CLI::IsMember({"imu", "imu+deflection", "both"}));
+  app.add_option("-o,--out", options.output_dir, "output folder")->capture_default_str();
+  app.add_option("--noise-scale", noise_scale, "scale of all sensor noise (measured signals regenerated from the clean ones, R scaled to match)")->capture_default_str();
+  app.add_option("--imu-noise-scale", options.noise.imu, "scale of the IMU noise only")->capture_default_str();
+  app.add_option("--deflection-noise-scale", options.noise.deflection, "scale of the deflection noise only")->capture_default_str();
+  app.add_option("--paper", paper, "the paper's numbers")->capture_default_str();
+  app.add_option("-j,--jobs", options.jobs, "files in parallel")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_flag("--allow-model-mismatch", allow_mismatch, "use a tuning made for another model file");
+  app.add_flag("--no-files", no_files, "do not write estimate files (errors only)");
+  app.add_flag("-q,--quiet", quiet, "no progress line");
+  if (const int status = apps::parse_command_line(app, "ekf-run", argc, argv); status >= 0) return status;
+  try {
+    for (double s : {noise_scale, options.noise.imu, options.noise.deflection})
+      if (!(s >= 0.0) || !std::isfinite(s))
+        throw std::invalid_argument("noise scales must be finite and >= 0 (got " + std::to_string(s) + ")");
+    options.noise.imu *= noise_scale;
+    options.noise.deflection *= noise_scale;
+    const io::ReducedModelFile model_file = io::read_reduced_model_file(model_path);
+    const io::TuningFile tuning = io::read_tuning_file(tuning_path);
+    io::check_tuning_matches_model(tuning, model_file.hash, allow_mismatch);
+    const reduced::ReducedModel model(model_file.parameters);
+    options.inputs = pipeline::expand_inputs(inputs);
+    options.estimators = estimator == "both" ? std::vector<std::string>{"imu", "imu+deflection"}
+                                             : std::vector<std::string>{estimator};
+    options.model_hash = model_file.hash;
+    options.tuning_hash = tuning.hash;
+    options.write_files = !no_files;
+    options.show_progress = !quiet && isatty(STDERR_FILENO);
+    const pipeline::EkfRunSummary summary =
+        pipeline::run_estimators(model, tuning.parameters, 9.81, options, &std::cerr);
+    std::cout << pipeline::format_tables_10_11(summary, paper);
+    double filter_time = 0, simulated = 0;
+    for (const auto& r : summary.runs) {
+      filter_time += r.wall_time;
+      if (r.ok) simulated += 5.0;
+    }
+    std::printf("ekf-run: %zu estimator runs (%d failed) in %.2f s wall; filter %.1fx faster than real time per core\n",
+                summary.runs.size(), summary.failed(), summary.wall_time,
+                filter_time > 0 ? simulated / filter_time : 0.0);
+    for (const auto& r : summary.runs)
+      if (!r.ok) std::printf("FAILED %s %s: %s\n", r.estimator.c_str(), r.id.c_str(), r.error.c_str());
+    return summary.failed() == 0 ? 0 : 1;
+  } catch (const io::ConfigError& e) {
+    std::cerr << "ekf-run: " << e.what() << "\n";
+    return apps::kExitBadInput;
+  } catch (const io::Hdf5Error& e) {
+    std::cerr << "ekf-run: " << e.what() << "\n";
+    return apps::kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "ekf-run: " << e.what() << "\n";
+    return apps::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "ekf-run: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,94 @@
+// tuneq: process noise Q by maximum joint likelihood (eq. 63), sigma^2(zr_dot) from eq. 64 then
+// optimised by a 1-D search, R from the sensors, the f* fit and the dummies (paper section 4.3).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.h"
+#include "io/config_loader.h"
+#include "io/hdf5_file.h"
+#include "io/reduced_model_file.h"
+#include "io/tuning_file.h"
+#include "pipeline/ekf_run.h"
+#include "pipeline/generate.h"
+#include "pipeline/tuneq.h"
+
+int main(int argc, char** argv) {
+  using namespace ridesense;
+  CLI::App app{
+      "tuneq: noise covariances of both estimators (ISA Transactions 172 (2026) 83-104, section "
+      "4.3). Q is the sample covariance of x_k - f(x_{k-1}) over the calibration runs' truth "
+      "(eq. 63); sigma^2(zr_dot) starts from eq. 64 and is then chosen by a golden-section search "
+      "on a log scale for the lowest mean loaded-radius + contact-height RMSE on the calibration "
+      "runs; R comes from the sensor config, the f* residual variance and the dummy variances."};
+  std::string model_path = "models/reduced.yaml", sensors_path = "configs/sensors.yaml";
+  std::string data = "data/reference", out_path = "models/tuning.yaml";
+  std::vector<std::string> calibration;
+  int every = 4, offset = 0;
+  pipeline::TuneOptions options;
+  options.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  bool no_optimise = false;
+  app.add_option("--model", model_path, "reduced model (fitmodel fit)")->capture_default_str();
+  app.add_option("--sensors", sensors_path, "sensor config (Table 5 noise)")->capture_default_str();
+  app.add_option("--data", data, "folder of reference files")->capture_default_str();
+  app.add_option("-o,--out", out_path, "tuning file to write")->capture_default_str();
+  app.add_option("--calibration-runs", calibration, "scenario ids to calibrate on (default: every --calibration-every-th run)");
+  app.add_option("--calibration-every", every, "calibrate on every N-th run of the sorted folder")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--calibration-offset", offset, "first run of the every-N-th selection")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--zcg-variance", options.zcg_dummy_variance, "variance of the z_CG dummy measurement [m^2]")->capture_default_str();
+  app.add_option("--zr-variance", options.zr_dummy_variance, "variance of the contact-height dummies [m^2]")->capture_default_str();
+  app.add_option("--p0-position", options.initial_variance_position, "initial variance of positions")->capture_default_str();
+  app.add_option("--p0-rate", options.initial_variance_rate, "initial variance of rates")->capture_default_str();
+  app.add_option("--iterations", options.search_iterations, "golden-section iterations")->capture_default_str();
+  app.add_option("--decades", options.search_decades, "search eq64 * 10^[-d, d]")->capture_default_str();
+  app.add_flag("--no-optimise", no_optimise, "keep sigma^2(zr_dot) of eq. 64");
+  app.add_option("-j,--jobs", options.jobs, "runs in parallel")->capture_default_str()->check(CLI::PositiveNumber);
+  if (const int status = apps::parse_command_line(app, "tuneq", argc, argv); status >= 0) return status;
+  options.optimise = !no_optimise;
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    const io::ReducedModelFile model_file = io::read_reduced_model_file(model_path);
+    const io::LoadedSensors sensors = io::load_sensors(sensors_path);
+    const reduced::ReducedModel model(model_file.parameters);
+    std::vector<std::string> files = pipeline::expand_inputs({data});
+    std::vector<io::ReferenceFile> runs;
+    if (calibration.empty()) {
+      for (std::size_t k = offset; k < files.size(); k += every) runs.push_back(io::read_reference_file(files[k]));
+    } else {
+      for (const auto& id : calibration) {
+        const std::string path = pipeline::reference_path(data, id);
+        runs.push_back(io::read_reference_file(path));
+      }
+    }
+    if (runs.empty()) throw std::invalid_argument("--calibration-every/--calibration-offset select no run");
+    double gravity = 9.81;  // the reference vehicle's, recorded in every reference file's config
+    estimation::TuningParameters tuning =
+        pipeline::tune_estimators(model, runs, sensors.parameters, gravity, options, &std::cerr);
+    tuning.vehicle_hash = model_file.provenance.vehicle_hash;
+    tuning.model_hash = model_file.hash;
+    io::write_tuning_file(out_path, tuning);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("tuneq: wrote %s from %zu calibration runs (%ld state pairs) in %.1f s\n", out_path.c_str(),
+                runs.size(), tuning.process_noise_pairs, wall);
+    for (const auto& e : tuning.estimators)
+      std::printf("  %-15s sigma^2(zr_dot): eq. 64 %.4e -> tuned %.4e m^2/s^2\n", e.name.c_str(),
+                  e.contact_rate_variance_eq64, e.contact_rate_variance);
+    return 0;
+  } catch (const io::ConfigError& e) {
+    std::cerr << "tuneq: " << e.what() << "\n";
+    return apps::kExitBadInput;
+  } catch (const io::Hdf5Error& e) {
+    std::cerr << "tuneq: " << e.what() << "\n";
+    return apps::kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "tuneq: " << e.what() << "\n";
+    return apps::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "tuneq: " << e.what() << "\n";
+    return 1;
+  }
+}

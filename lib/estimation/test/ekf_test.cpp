@@ -1,0 +1,190 @@
+#include "estimation/ekf.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "estimation/kalman_update.h"
+#include "io/config_loader.h"
+#include "math/random.h"
+#include "multibody/vehicle_model.h"
+#include "reduced/fit.h"
+
+namespace ridesense::estimation {
+namespace {
+
+using reduced::StateIndex;
+using reduced::StateVec;
+
+TEST(KalmanUpdate, JosephFormEqualsTheTextbookUpdateForTheOptimalGain) {
+  math::NormalStream rng(11);
+  constexpr int kN = 6;
+  Eigen::Matrix<double, kN, kN> b;
+  for (int i = 0; i < kN; ++i)
+    for (int j = 0; j < kN; ++j) b(i, j) = rng.normal();
+  Eigen::Matrix<double, kN, kN> p = b * b.transpose() + Eigen::Matrix<double, kN, kN>::Identity();
+  KalmanUpdate<kN>::HMat h(3, kN);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < kN; ++j) h(i, j) = rng.normal();
+  KalmanUpdate<kN>::MVec r(3), y(3), hx(3);
+  r << 0.5, 0.2, 1.5;
+  y << 1.0, -2.0, 0.5;
+  hx << 0.1, 0.3, -0.2;
+  Eigen::Matrix<double, kN, 1> x = Eigen::Matrix<double, kN, 1>::Zero();
+  // Textbook: K = P H^T (H P H^T + R)^-1, x += K nu, P = (I - K H) P.
+  const Eigen::MatrixXd s = h * p * h.transpose() + Eigen::MatrixXd(r.asDiagonal());
+  const Eigen::MatrixXd k = p * h.transpose() * s.inverse();
+  const Eigen::VectorXd x_ref = x + k * (y - hx);
+  const Eigen::MatrixXd p_ref = (Eigen::MatrixXd::Identity(kN, kN) - k * h) * p;
+  KalmanUpdate<kN> update;
+  ASSERT_TRUE(update.apply(&x, &p, y, hx, h, r)) << update.error;
+  EXPECT_LT((x - x_ref).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((p - p_ref).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(p, p.transpose());
+}
+
+TEST(KalmanUpdate, LinearGaussianFilterIsConsistent) {
+  // Constant-velocity target, position measured: the filter's NEES averaged over seeded Monte
+  // Carlo runs must lie inside the two-sided 95 % chi-square band (normal approximation).
+  constexpr int kN = 2;
+  const double dt = 0.1, q = 0.05, r_var = 0.25;
+  Eigen::Matrix2d a;
+  a << 1, dt, 0, 1;
+  Eigen::Matrix2d qm;
+  qm << q * dt * dt * dt / 3, q * dt * dt / 2, q * dt * dt / 2, q * dt;
+  const Eigen::LLT<Eigen::Matrix2d> q_chol(qm);
+  const int runs = 400, steps = 50;
+  std::vector<double> nees_sum(steps, 0.0);
+  math::NormalStream rng(2026);
+  for (int m = 0; m < runs; ++m) {
+    Eigen::Vector2d truth(0.0, 1.0);
+    Eigen::Vector2d x(rng.normal(), 1.0 + rng.normal());
+    Eigen::Matrix2d p = Eigen::Matrix2d::Identity();
+    x = truth + Eigen::Vector2d(rng.normal(), rng.normal());  // initial error ~ N(0, P0)
+    for (int k = 0; k < steps; ++k) {
+      truth = a * truth + q_chol.matrixL() * Eigen::Vector2d(rng.normal(), rng.normal());
+      x = a * x;
+      p = a * p * a.transpose() + qm;
+      KalmanUpdate<kN>::MVec y(1), h(1), r(1);
+      y << truth[0] + std::sqrt(r_var) * rng.normal();
+      h << x[0];
+      r << r_var;
+      KalmanUpdate<kN>::HMat hj(1, kN);
+      hj << 1, 0;
+      KalmanUpdate<kN> update;
+      ASSERT_TRUE(update.apply(&x, &p, y, h, hj, r));
+      const Eigen::Vector2d e = x - truth;
+      nees_sum[k] += e.dot(p.inverse() * e);
+    }
+  }
+  const double band = 1.96 * std::sqrt(2.0 * kN / runs) * 1.5;  // 95 % band, with slack for 50 looks
+  int outside = 0;
+  for (int k = 0; k < steps; ++k) outside += std::abs(nees_sum[k] / runs - kN) > band;
+  EXPECT_LE(outside, 5);  // about 5 % of the looks may fall outside a 95 % band
+  double mean = 0;
+  for (double s : nees_sum) mean += s / runs / steps;
+  EXPECT_NEAR(mean, kN, 0.1);
+}
+
+class EkfModelTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const auto vehicle = io::load_vehicle(std::string(RIDESENSE_SOURCE_DIR) + "/configs/vehicle.yaml");
+    const multibody::VehicleModel mb(vehicle.parameters);
+    model_ = new reduced::ReducedModel(reduced::fit_reduced_model(mb).parameters);
+  }
+  static void TearDownTestSuite() { delete model_; }
+  static StateVec moving_state() {
+    StateVec x = model_->static_state();
+    for (int k = 0; k < reduced::kStateSize; ++k) x[k] += 0.002 * std::sin(0.9 * k + 0.2);
+    return x;
+  }
+  static reduced::ReducedModel* model_;
+};
+reduced::ReducedModel* EkfModelTest::model_ = nullptr;
+
+TEST_F(EkfModelTest, TimeUpdateJacobianEqualsCentralDifferences) {
+  const StateVec x = moving_state();
+  StateMat a;
+  propagate(*model_, x, 1e-3, &a);
+  double worst = 0;
+  for (int c = 0; c < reduced::kStateSize; ++c) {
+    const double h = 1e-6;
+    StateVec xp = x, xm = x;
+    xp[c] += h;
+    xm[c] -= h;
+    const StateVec fd = (propagate(*model_, xp, 1e-3) - propagate(*model_, xm, 1e-3)) / (2 * h);
+    worst = std::max(worst, (fd - a.col(c)).norm() / std::max(1.0, a.col(c).norm()));
+  }
+  RecordProperty("max_relative_error", std::to_string(worst));
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST_F(EkfModelTest, MeasurementJacobianEqualsCentralDifferences) {
+  StateVec x = moving_state();
+  x[StateIndex::kZ + StateIndex::kRoll] = 0.02;
+  x[StateIndex::kZDot + StateIndex::kPitch] = 0.3;
+  const MeasurementSet set = estimator_measurements(2);
+  MeasVec h;
+  MeasJac hj;
+  measure(*model_, set, 9.81, x, &h, &hj);
+  ASSERT_EQ(h.size(), 17);
+  double worst = 0;
+  for (int c = 0; c < reduced::kStateSize; ++c) {
+    StateVec xp = x, xm = x;
+    xp[c] += 1e-6;
+    xm[c] -= 1e-6;
+    MeasVec hp, hm;
+    measure(*model_, set, 9.81, xp, &hp, nullptr);
+    measure(*model_, set, 9.81, xm, &hm, nullptr);
+    const MeasVec fd = (hp - hm) / 2e-6;
+    worst = std::max(worst, (fd - hj.col(c)).norm() / std::max(1.0, hj.col(c).norm()));
+  }
+  RecordProperty("max_relative_error", std::to_string(worst));
+  EXPECT_LT(worst, 1e-6);
+  // At rest the accelerometer reads g along the body z axis of the tilted chassis.
+  MeasVec h0;
+  measure(*model_, set, 9.81, model_->static_state(), &h0, nullptr);
+  EXPECT_NEAR(h0[1], 9.81 * std::cos(model_->parameters().z_static[StateIndex::kPitch]), 1e-8);
+}
+
+TEST_F(EkfModelTest, StructuredCovariancePropagationEqualsTheDenseProduct) {
+  StateMat a;
+  propagate(*model_, moving_state(), 1e-3, &a);
+  math::NormalStream rng(3);
+  StateMat b;
+  for (int i = 0; i < reduced::kStateSize; ++i)
+    for (int j = 0; j < reduced::kStateSize; ++j) b(i, j) = rng.normal();
+  const StateMat p = b * b.transpose();
+  const StateMat dense = a * p * a.transpose();
+  EXPECT_LT((propagate_covariance(a, p, 1e-3) - dense).cwiseAbs().maxCoeff(), 1e-10 * dense.cwiseAbs().maxCoeff());
+}
+
+TEST_F(EkfModelTest, ALostPositiveDefinitenessStopsTheFilterWithADiagnostic) {
+  EkfSettings s;
+  s.measurements = estimator_measurements(1);
+  s.noise_variance = MeasVec::Constant(s.measurements.size(), 1e-4);
+  s.initial_state = model_->static_state();
+  s.process_noise = StateMat::Zero();
+  s.process_noise(StateIndex::kZ, StateIndex::kZ) = -1.0;  // not a covariance
+  EXPECT_FALSE(s.validate().empty());  // validate() would refuse it ...
+  Ekf ekf(*model_, s);                  // ... the filter itself still checks every update
+  bool stopped = false;
+  for (int n = 1; n <= 40 && !stopped; ++n) {
+    ASSERT_TRUE(ekf.predict());
+    if (n % 4 == 0) {
+      MeasVec h;
+      measure(*model_, s.measurements, 9.81, ekf.state(), &h, nullptr);
+      const UpdateResult r = ekf.update(h);
+      if (!r.ok) {
+        stopped = true;
+        EXPECT_NE(r.error.find("positive definite"), std::string::npos) << r.error;
+        EXPECT_NE(r.error.find("t = "), std::string::npos) << r.error;
+      }
+    }
+  }
+  EXPECT_TRUE(stopped);
+}
+
+}  // namespace
+}  // namespace ridesense::estimation

@@ -1,0 +1,172 @@
+#include "pipeline/ekf_run.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "evaluation/metrics.h"
+#include "io/paper_tables.h"
+
+namespace ridesense::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+}  // namespace
+
+int EkfRunSummary::failed() const {
+  int n = 0;
+  for (const auto& r : runs) n += !r.ok;
+  return n;
+}
+
+std::vector<std::string> expand_inputs(const std::vector<std::string>& paths) {
+  std::vector<std::string> files;
+  for (const auto& p : paths) {
+    if (fs::is_directory(p)) {
+      std::vector<std::string> in_dir;
+      for (const auto& e : fs::directory_iterator(p))
+        if (e.path().extension() == ".h5") in_dir.push_back(e.path().string());
+      std::sort(in_dir.begin(), in_dir.end());
+      if (in_dir.empty()) throw std::invalid_argument(p + ": no reference files (*.h5)");
+      files.insert(files.end(), in_dir.begin(), in_dir.end());
+    } else if (fs::exists(p)) {
+      files.push_back(p);
+    } else {
+      throw std::invalid_argument(p + ": no such file or folder");
+    }
+  }
+  if (files.empty()) throw std::invalid_argument("no reference files given");
+  return files;
+}
+
+EkfRunSummary run_estimators(const reduced::ReducedModel& model,
+                             const estimation::TuningParameters& tuning, double gravity,
+                             const EkfRunOptions& options, std::ostream* progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<const estimation::EstimatorTuning*> estimators;
+  for (const auto& name : options.estimators) {
+    const estimation::EstimatorTuning* found = nullptr;
+    for (const auto& e : tuning.estimators)
+      if (e.name == name) found = &e;
+    if (!found) throw std::invalid_argument("--estimator: '" + name + "' is not in the tuning file");
+    estimators.push_back(found);
+  }
+  EkfRunSummary summary;
+  summary.runs.resize(options.inputs.size() * estimators.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  int finished = 0;
+  auto worker = [&]() {
+    for (std::size_t f = next++; f < options.inputs.size(); f = next++) {
+      const std::string& path = options.inputs[f];
+      try {
+        const io::ReferenceFile ref = io::read_reference_file(path);
+        const estimation::TruthRun truth = truth_states(ref);
+        const std::string fingerprint = io::existing_reference_fingerprint(path).value_or("");
+        for (std::size_t e = 0; e < estimators.size(); ++e) {
+          EstimatorRun& run = summary.runs[f * estimators.size() + e];
+          run.id = ref.scenario_id;
+          run.estimator = estimators[e]->name;
+          run.symmetric = ref.scenario.symmetric();
+          const estimation::EkfSettings settings =
+              ekf_settings(model, tuning, *estimators[e], gravity, options.noise);
+          const auto ys = measurement_vectors(settings.measurements, ref, model, options.noise);
+          const auto t1 = std::chrono::steady_clock::now();
+          const estimation::FilterOutput out =
+              estimation::run_filter(model, settings, ys, static_cast<long>(truth.size()) - 1);
+          run.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+          if (!out.ok) {
+            run.error = out.error;
+            continue;
+          }
+          run.errors = run_errors(out, truth);
+          if (options.write_files) {
+            run.path = (fs::path(options.output_dir) / run.estimator / (ref.scenario_id + ".h5")).string();
+            write_estimate_file(run.path, out, settings.measurements, run.estimator, path, fingerprint,
+                                options.model_hash, options.tuning_hash, options.noise);
+          }
+          run.ok = true;
+        }
+      } catch (const std::exception& ex) {
+        for (std::size_t e = 0; e < estimators.size(); ++e) {
+          EstimatorRun& run = summary.runs[f * estimators.size() + e];
+          if (run.id.empty()) run.id = fs::path(path).stem().string();
+          if (!run.ok) run.error = ex.what();
+          run.estimator = estimators[e]->name;
+        }
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      ++finished;
+      if (progress && options.show_progress) {
+        char line[160];
+        std::snprintf(line, sizeof line, "\r[%3d/%3zu] %.1f s", finished, options.inputs.size(),
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        *progress << line << std::flush;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 1; j < std::min<int>(options.jobs, static_cast<int>(options.inputs.size())); ++j)
+    pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (progress && options.show_progress) *progress << "\n";
+  summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return summary;
+}
+
+std::string format_tables_10_11(const EkfRunSummary& summary, const std::string& paper_tables_path) {
+  const io::PaperTables paper = io::PaperTables::load(paper_tables_path);
+  std::string out;
+  struct Metric {
+    const char* key;
+    const char* label;
+    double RunErrors::*member;
+    bool asymmetric_only;
+  };
+  const Metric metrics[] = {{"pitch", "Pitch [rad]", &RunErrors::pitch, false},
+                            {"roll", "Roll [rad]", &RunErrors::roll, true},
+                            {"suspension_deflection", "Suspension deflection [m]", &RunErrors::suspension_deflection, false},
+                            {"contact_point_height", "Contact point height [m]", &RunErrors::contact_point_height, false},
+                            {"loaded_radius", "Loaded radius [m]", &RunErrors::loaded_radius, false}};
+  for (int group = 0; group < 2; ++group) {
+    const bool symmetric = group == 0;
+    const std::string table = symmetric ? "table10_rmse_symmetric" : "table11_rmse_asymmetric";
+    out += std::string(symmetric ? "Table 10: RMSE, symmetric runs" : "Table 11: RMSE, asymmetric runs") +
+           " (mean / std / max over runs; ours | paper | ours/paper)\n\n";
+    out += "| estimator | variable | ours mean | ours std | ours max | paper mean | paper std | paper max | ratio of means |\n";
+    out += "|---|---|---|---|---|---|---|---|---|\n";
+    for (int e = 1; e <= 2; ++e) {
+      const std::string name = e == 1 ? "imu" : "imu+deflection";
+      for (const Metric& m : metrics) {
+        if (symmetric && m.asymmetric_only) continue;
+        std::vector<double> values;
+        for (const auto& r : summary.runs)
+          if (r.ok && r.estimator == name && r.symmetric == symmetric) values.push_back(r.errors.*(m.member));
+        if (values.empty()) continue;
+        const evaluation::Aggregate a = evaluation::aggregate(values);
+        const auto p = paper.triple(table + ".estimator" + std::to_string(e) + "." + m.key);
+        out += "| " + std::to_string(e) + " (" + name + ") | " + m.label + " | " + fmt(a.mean) + " | " +
+               fmt(a.std) + " | " + fmt(a.max) + " | ";
+        out += p ? fmt((*p)[0]) + " | " + fmt((*p)[1]) + " | " + fmt((*p)[2]) + " | " + fmt(a.mean / (*p)[0]) + " |\n"
+                 : "- | - | - | - |\n";
+      }
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace ridesense::pipeline

@@ -1,0 +1,49 @@
+// ekf-run: one or both estimators over a reference file or a folder of them, in parallel,
+// writing estimate files and the per-run errors; the group means beside the paper's Tables
+// 10-11 (symmetric: side = both; asymmetric: left, right).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pipeline/estimation.h"
+
+namespace ridesense::pipeline {
+
+struct EkfRunOptions {
+  std::vector<std::string> inputs;     ///< reference files
+  std::string output_dir;              ///< results/<estimator>/<scenario>.h5
+  std::vector<std::string> estimators; ///< "imu", "imu+deflection"
+  MeasurementNoiseScale noise;
+  int jobs = 1;
+  bool write_files = true;
+  bool show_progress = false;
+  std::string model_hash, tuning_hash;
+};
+
+struct EstimatorRun {
+  std::string id, estimator, path;
+  bool symmetric = true;
+  bool ok = false;
+  std::string error;
+  RunErrors errors;
+  double wall_time = 0;  ///< [s] of the filter alone
+};
+
+struct EkfRunSummary {
+  std::vector<EstimatorRun> runs;
+  double wall_time = 0;
+  int failed() const;
+};
+
+/// Reference files given as files or folders (folders: every *.h5, sorted).
+std::vector<std::string> expand_inputs(const std::vector<std::string>& paths);
+
+EkfRunSummary run_estimators(const reduced::ReducedModel& model,
+                             const estimation::TuningParameters& tuning, double gravity,
+                             const EkfRunOptions& options, std::ostream* progress = nullptr);
+
+/// Mean / std / max of each error per estimator and group, ours beside Tables 10-11.
+std::string format_tables_10_11(const EkfRunSummary& summary, const std::string& paper_tables_path);
+
+}  // namespace ridesense::pipeline

@@ -1,0 +1,161 @@
+#include "pipeline/tuneq.h"
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
+#include "pipeline/estimation.h"
+
+namespace ridesense::pipeline {
+namespace {
+
+using estimation::Component;
+
+template <typename Work>
+void parallel_for(std::size_t n, int jobs, Work work) {
+  std::atomic<std::size_t> next{0};
+  auto worker = [&]() {
+    for (std::size_t k = next++; k < n; k = next++) work(k);
+  };
+  std::vector<std::thread> pool;
+  for (int j = 1; j < std::min<int>(jobs, static_cast<int>(n)); ++j) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+}
+
+}  // namespace
+
+std::string TuneOptions::validate() const {
+  for (double v : {zcg_dummy_variance, zr_dummy_variance, initial_variance_position, initial_variance_rate})
+    if (!(v > 0.0) || !std::isfinite(v)) return "variances must be finite and > 0";
+  if (search_iterations < 1) return "search_iterations must be >= 1";
+  if (!(search_decades > 0.0)) return "search_decades must be > 0";
+  if (jobs < 1) return "jobs must be >= 1";
+  return {};
+}
+
+MeanErrors mean_errors(const reduced::ReducedModel& model, const estimation::TuningParameters& tuning,
+                       const estimation::EstimatorTuning& estimator,
+                       const std::vector<io::ReferenceFile>& runs, double gravity, int jobs) {
+  std::vector<RunErrors> errors(runs.size());
+  std::vector<char> ok(runs.size(), 0);
+  const estimation::EkfSettings settings = ekf_settings(model, tuning, estimator, gravity);
+  parallel_for(runs.size(), jobs, [&](std::size_t k) {
+    const auto ys = measurement_vectors(settings.measurements, runs[k], model);
+    const auto out = estimation::run_filter(model, settings, ys,
+                                            static_cast<long>(runs[k].truth_time.rows) - 1);
+    if (!out.ok) return;
+    errors[k] = run_errors(out, truth_states(runs[k]));
+    ok[k] = 1;
+  });
+  MeanErrors m;
+  int n = 0;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    if (!ok[k]) {
+      ++m.failed;
+      continue;
+    }
+    ++n;
+    m.pitch += errors[k].pitch;
+    m.roll += errors[k].roll;
+    m.suspension_deflection += errors[k].suspension_deflection;
+    m.contact_point_height += errors[k].contact_point_height;
+    m.loaded_radius += errors[k].loaded_radius;
+  }
+  if (n > 0) {
+    m.pitch /= n;
+    m.roll /= n;
+    m.suspension_deflection /= n;
+    m.contact_point_height /= n;
+    m.loaded_radius /= n;
+  }
+  return m;
+}
+
+estimation::TuningParameters tune_estimators(const reduced::ReducedModel& model,
+                                             const std::vector<io::ReferenceFile>& calibration,
+                                             const vehicle::SensorParameters& sensors,
+                                             double gravity, const TuneOptions& options,
+                                             std::ostream* log) {
+  if (const std::string r = options.validate(); !r.empty()) throw std::invalid_argument("tuneq: " + r);
+  if (calibration.empty()) throw std::invalid_argument("tuneq: no calibration runs");
+  estimation::TuningParameters t;
+  t.zcg_dummy_variance = options.zcg_dummy_variance;
+  t.zr_dummy_variance = options.zr_dummy_variance;
+  t.initial_variance_position = options.initial_variance_position;
+  t.initial_variance_rate = options.initial_variance_rate;
+  std::vector<estimation::TruthRun> truth;
+  for (const auto& ref : calibration) {
+    t.calibration_runs.push_back(ref.scenario_id);
+    truth.push_back(truth_states(ref));
+  }
+  const estimation::StateMat q = estimation::estimate_process_noise(model, truth, 1e-3, &t.process_noise_pairs);
+  const double eq64 = estimation::contact_rate_variance(truth);
+  char buffer[256];
+  for (int e = 1; e <= 2; ++e) {
+    const estimation::MeasurementSet set = estimation::estimator_measurements(e);
+    estimation::EstimatorTuning est;
+    est.name = set.name;
+    for (const auto& row : set.rows) {
+      est.measurement_rows.push_back(row.name());
+      switch (row.component) {
+        case Component::kAccelerometerLateral:
+        case Component::kAccelerometerVertical:
+          est.noise_variance.push_back(sensors.accelerometer_noise * sensors.accelerometer_noise);
+          std::snprintf(buffer, sizeof buffer, "sensor: accelerometer sigma %g m/s^2 (Table 5)", sensors.accelerometer_noise);
+          break;
+        case Component::kGyroscopeRoll:
+        case Component::kGyroscopePitch:
+          est.noise_variance.push_back(sensors.gyroscope_noise * sensors.gyroscope_noise);
+          std::snprintf(buffer, sizeof buffer, "sensor: gyroscope sigma %g rad/s (Table 5)", sensors.gyroscope_noise);
+          break;
+        case Component::kDeflection:
+          est.noise_variance.push_back(sensors.deflection_noise * sensors.deflection_noise);
+          std::snprintf(buffer, sizeof buffer, "sensor: deflection sigma %g m (Table 5)", sensors.deflection_noise);
+          break;
+        case Component::kConstraint:
+          est.noise_variance.push_back(model.parameters().corners[row.corner].constraint_residual_variance);
+          std::snprintf(buffer, sizeof buffer, "f* fit residual variance of corner %d (fitmodel)", row.corner);
+          break;
+        case Component::kCentreOfGravityDummy:
+          est.noise_variance.push_back(options.zcg_dummy_variance);
+          std::snprintf(buffer, sizeof buffer, "dummy: configured z_CG variance");
+          break;
+        case Component::kContactDummy:
+          est.noise_variance.push_back(options.zr_dummy_variance);
+          std::snprintf(buffer, sizeof buffer, "dummy: configured contact-height variance");
+          break;
+      }
+      est.noise_source.push_back(buffer);
+    }
+    est.contact_rate_variance_eq64 = eq64;
+    est.process_noise = q;
+    estimation::set_contact_rate_variance(&est.process_noise, eq64);
+    est.contact_rate_variance = eq64;
+    if (options.optimise) {
+      auto objective = [&](double variance) {
+        estimation::EstimatorTuning trial = est;
+        estimation::set_contact_rate_variance(&trial.process_noise, variance);
+        const MeanErrors m = mean_errors(model, t, trial, calibration, gravity, options.jobs);
+        const double value = m.failed > 0 ? 1e9 : m.loaded_radius + m.contact_point_height;
+        if (log) {
+          std::snprintf(buffer, sizeof buffer, "tuneq: %-15s sigma^2(zr_dot) = %.4e -> r_l %.3e + z_r %.3e = %.4e m%s\n",
+                        est.name.c_str(), variance, m.loaded_radius, m.contact_point_height, value,
+                        m.failed ? " (filter failed)" : "");
+          *log << buffer << std::flush;
+        }
+        return value;
+      };
+      const double factor = std::pow(10.0, options.search_decades);
+      est.contact_rate_variance = estimation::minimise_log_scale(
+          objective, eq64 / factor, eq64 * factor, options.search_iterations, &est.search);
+      estimation::set_contact_rate_variance(&est.process_noise, est.contact_rate_variance);
+    }
+    t.estimators.push_back(est);
+  }
+  return t;
+}
+
+}  // namespace ridesense::pipeline

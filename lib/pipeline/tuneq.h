@@ -1,0 +1,48 @@
+// tuneq: the noise covariances of both estimators (paper section 4.3; SPEC section 8).
+//   R: sensor rows from Table 5 (the sensors config), constraint rows from the f* residual
+//      variance of the model, dummy rows from the options;
+//   Q: maximum joint likelihood, eq. 63, over the calibration runs' truth;
+//   sigma^2(zr_dot): eq. 64, then a golden-section search on a log scale for the lowest mean
+//      (loaded-radius + contact-height) RMSE over the calibration runs, per estimator.
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "estimation/tuning.h"
+#include "io/reference_file.h"
+#include "reduced/reduced_model.h"
+#include "vehicle/sensors.h"
+
+namespace ridesense::pipeline {
+
+struct TuneOptions {
+  double zcg_dummy_variance = 1e-4;   ///< [m^2] (sigma 1 cm)
+  double zr_dummy_variance = 1e-3;    ///< [m^2] (sigma 3.2 cm)
+  double initial_variance_position = 1e-6;  ///< P0 diagonal for z, dl, zr
+  double initial_variance_rate = 1e-4;      ///< P0 diagonal for the rates
+  int search_iterations = 10;         ///< golden-section iterations
+  double search_decades = 3.0;        ///< search sigma^2 in eq64 * 10^[-d, +d]
+  bool optimise = true;               ///< false: keep the eq. 64 value
+  int jobs = 1;
+  std::string validate() const;
+};
+
+/// Tunes both estimators on the calibration files (reference files already read).
+estimation::TuningParameters tune_estimators(const reduced::ReducedModel& model,
+                                             const std::vector<io::ReferenceFile>& calibration,
+                                             const vehicle::SensorParameters& sensors,
+                                             double gravity, const TuneOptions& options,
+                                             std::ostream* log = nullptr);
+
+/// Mean over runs of the per-run errors of one estimator (runs in parallel with `jobs`).
+struct MeanErrors {
+  double pitch = 0, roll = 0, suspension_deflection = 0, contact_point_height = 0, loaded_radius = 0;
+  int failed = 0;  ///< runs where the filter stopped
+};
+MeanErrors mean_errors(const reduced::ReducedModel& model, const estimation::TuningParameters& tuning,
+                       const estimation::EstimatorTuning& estimator,
+                       const std::vector<io::ReferenceFile>& runs, double gravity, int jobs);
+
+}  // namespace ridesense::pipeline

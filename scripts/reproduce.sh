@@ -4,15 +4,21 @@
 #
 #   scripts/reproduce.sh [--jobs N] [--force]
 #
-# Stages (implemented so far; the later issues add fitmodel, tuneq, ekf-run, evaluate):
-#   1. deps      scripts/install_deps.sh (apt-get, only what is missing)
-#   2. build     Release build in build/
-#   3. static    mbsim static: the static equilibrium of the paper's vehicle
-#   4. generate  mbsim generate: the 72-run reference dataset of paper Table 4 in data/reference
-#   5. summary   mbsim summary: every file checked, per-run figures
-#   6. figures   scripts/plot_run.py on two runs into results/figures
+# Stages:
+#   deps          scripts/install_deps.sh (apt-get, only what is missing)
+#   build         Release build in build/
+#   static        mbsim static: the static equilibrium of the paper's vehicle
+#   generate      mbsim generate: the 72-run reference dataset of Table 4 in data/reference
+#   summary       mbsim summary: every file checked
+#   fit           fitmodel fit: the reduced model -> models/reduced.yaml
+#   openloop      fitmodel openloop: Table 6 -> results/openloop
+#   tuneq         tuneq: Q, R, sigma^2(zr_dot) -> models/tuning.yaml
+#   ekf-run       both estimators over the 72 runs: Tables 10-11 -> results/<estimator>/
+#   observability ranks of Tables 8-9 -> results/observability
+#   figures       plots into results/figures
 # Complete, up-to-date dataset files are skipped, so a second run only redoes what changed
-# (--force regenerates everything). Prints the wall time of each stage at the end.
+# (--force regenerates the dataset). Ends with every table, ours beside the paper's, also in
+# results/report.md, and the wall time of each stage.
 set -euo pipefail
 
 # shellcheck source-path=SCRIPTDIR source=lib/common.sh
@@ -57,12 +63,38 @@ stage static "${mbsim}" static --vehicle configs/vehicle.yaml
 stage generate "${mbsim}" generate --vehicle configs/vehicle.yaml --sensors configs/sensors.yaml \
   --scenarios scenarios/paper.yaml --out data/reference --jobs "${jobs}" "${force[@]}"
 stage summary "${mbsim}" summary data/reference
+mkdir -p results/openloop models
+stage fit build/apps/fitmodel fit --vehicle configs/vehicle.yaml --out models/reduced.yaml \
+  --samples results/fit/samples.csv
+stage openloop bash -c "build/apps/fitmodel openloop --model models/reduced.yaml --vehicle configs/vehicle.yaml \
+  --data data/reference --out results/openloop --jobs ${jobs} > results/openloop/stdout.txt"
+stage tuneq build/apps/tuneq --model models/reduced.yaml --sensors configs/sensors.yaml \
+  --data data/reference --out models/tuning.yaml --jobs "${jobs}"
+stage ekf-run bash -c "build/apps/ekf-run data/reference --model models/reduced.yaml \
+  --tuning models/tuning.yaml --out results --jobs ${jobs} --quiet > results/tables_10_11.md"
+if [[ -x build/apps/observability ]]; then
+  stage observability bash -c "build/apps/observability --model models/reduced.yaml --data data/reference \
+    --out results/observability --jobs ${jobs} > results/observability_stdout.txt"
+fi
 mkdir -p results/figures
 plot() {
   /usr/bin/python3 scripts/plot_run.py "data/reference/$1.h5" -o "results/figures/$1.png"
 }
-stage figures bash -c "$(declare -f plot); plot bump_v10.0_h0.10_l1.00_left && plot pothole_v7.5_h0.05_l1.25_both"
+stage figures bash -c "$(declare -f plot); plot bump_v10.0_h0.10_l1.00_left && plot pothole_v7.5_h0.05_l1.25_both \
+  && /usr/bin/python3 scripts/plot_fit.py results/fit/samples.csv -o results/figures \
+  && /usr/bin/python3 scripts/plot_openloop.py data/reference/bump_v10.0_h0.10_l1.00_left.h5 \
+     results/openloop/bump_v10.0_h0.10_l1.00_left.h5 -o results/figures/openloop_bump_v10.0_h0.10_l1.00_left.png"
 
+{
+  echo "# ridesense: the paper's tables, ours beside theirs"
+  echo
+  cat results/openloop/table6.md
+  echo
+  [[ -f results/observability_stdout.txt ]] && cat results/observability_stdout.txt && echo
+  cat results/tables_10_11.md
+} > results/report.md.tmp && mv results/report.md.tmp results/report.md
+echo
+cat results/report.md
 echo
 echo "${TAG}: stage wall times (${jobs} jobs):"
 for i in "${!names[@]}"; do

@@ -1,0 +1,244 @@
+#include "estimation/observability.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <Eigen/QR>
+#include <Eigen/SVD>
+
+namespace ridesense::estimation {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using reduced::StateIndex;
+
+void check_tolerance(double tolerance) {
+  if (!(tolerance > 0.0 && tolerance < 1.0))
+    throw std::invalid_argument("observability tolerance must be in (0, 1), got " +
+                                std::to_string(tolerance));
+}
+
+void check_sizes(const MatrixXd& f, const MatrixXd& h, const VectorXd& scale) {
+  const Eigen::Index n = f.rows();
+  if (n == 0 || f.cols() != n)
+    throw std::invalid_argument("observability: the state matrix must be square and non-empty");
+  if (h.cols() != n)
+    throw std::invalid_argument("observability: H has " + std::to_string(h.cols()) +
+                                " columns for " + std::to_string(n) + " states");
+  if (scale.size() != n)
+    throw std::invalid_argument("observability: " + std::to_string(scale.size()) +
+                                " scales for " + std::to_string(n) + " states");
+  for (Eigen::Index k = 0; k < n; ++k)
+    if (!(scale[k] > 0.0) || !std::isfinite(scale[k]))
+      throw std::invalid_argument("observability: scale of state " + std::to_string(k) +
+                                  " must be finite and > 0");
+  if (!f.allFinite() || !h.allFinite())
+    throw std::invalid_argument("observability: non-finite entry in the state or measurement matrix");
+}
+
+/// H_s = H D with every row scaled to unit length; zero rows (they measure nothing) dropped.
+MatrixXd unit_scaled_rows(const MatrixXd& h, const VectorXd& scale) {
+  MatrixXd hs = h * scale.asDiagonal();
+  MatrixXd out(hs.rows(), hs.cols());
+  Eigen::Index kept = 0;
+  for (Eigen::Index r = 0; r < hs.rows(); ++r) {
+    const double norm = hs.row(r).norm();
+    if (norm > 0.0) out.row(kept++) = hs.row(r) / norm;
+  }
+  return out.topRows(kept);
+}
+
+/// The orthogonal staircase of the header on the normalised pair (fn, hs).
+ObservabilityAnalysis staircase(const MatrixXd& fn, const MatrixXd& hs, double tolerance) {
+  const Eigen::Index n = fn.rows();
+  ObservabilityAnalysis out;
+  MatrixXd basis(n, 0);  // V
+  MatrixXd block;        // N, the directions found last
+  if (hs.rows() > 0) {
+    Eigen::JacobiSVD<MatrixXd> svd(hs.transpose(), Eigen::ComputeThinU);
+    const VectorXd& sv = svd.singularValues();
+    const double largest = sv[0];
+    int accepted = 0;
+    for (Eigen::Index k = 0; k < sv.size(); ++k) {
+      const double rel = sv[k] / largest;
+      if (rel > tolerance) {
+        out.pivots.push_back(rel);
+        ++accepted;
+      } else {
+        out.largest_rejected = std::max(out.largest_rejected, rel);
+      }
+    }
+    block = svd.matrixU().leftCols(accepted);
+    basis = block;
+    out.step_sizes.push_back(accepted);
+  }
+  while (block.cols() > 0 && basis.cols() < n) {
+    MatrixXd c = fn.transpose() * block;
+    for (int pass = 0; pass < 2; ++pass) c -= basis * (basis.transpose() * c);
+    Eigen::JacobiSVD<MatrixXd> svd(c, Eigen::ComputeThinU);
+    const VectorXd& sv = svd.singularValues();
+    // At most n - rank new directions exist; the rest of the spectrum is rounding.
+    const Eigen::Index room = n - basis.cols();
+    int accepted = 0;
+    for (Eigen::Index k = 0; k < sv.size(); ++k) {
+      if (sv[k] > tolerance && accepted < room) {
+        out.pivots.push_back(sv[k]);
+        ++accepted;
+      } else {
+        out.largest_rejected = std::max(out.largest_rejected, sv[k]);
+      }
+    }
+    if (accepted == 0) break;
+    // U = C v / sigma carries C's rounding inside span(V) amplified by 1/sigma: project it out
+    // again and re-orthonormalise, so that V stays orthonormal to working precision.
+    block = svd.matrixU().leftCols(accepted);
+    for (int pass = 0; pass < 2; ++pass) block -= basis * (basis.transpose() * block);
+    block = Eigen::HouseholderQR<MatrixXd>(block).householderQ() * MatrixXd::Identity(n, accepted);
+    MatrixXd grown(n, basis.cols() + accepted);
+    grown << basis, block;
+    basis.swap(grown);
+    out.step_sizes.push_back(accepted);
+  }
+  out.rank = static_cast<int>(basis.cols());
+  return out;
+}
+
+MatrixXd generator_of(const MatrixXd& a, double dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw std::invalid_argument("observability: time step must be > 0, got " + std::to_string(dt));
+  if (a.rows() != a.cols())
+    throw std::invalid_argument("observability: the state matrix must be square");
+  MatrixXd f = a;
+  f.diagonal().array() -= 1.0;
+  return f / dt;
+}
+
+}  // namespace
+
+reduced::StateVec physical_state_scale() {
+  reduced::StateVec s;
+  s.segment<15>(StateIndex::kZDot).setConstant(0.1);  // z_dot, dl_dot, zr_dot [m/s, rad/s]
+  s.segment<15>(StateIndex::kZ).setConstant(0.01);    // z, dl, zr [m, rad]
+  return s;
+}
+
+ScaledGenerator ScaledGenerator::from_discrete(const MatrixXd& a, double dt, const VectorXd& scale) {
+  return from_generator(generator_of(a, dt), scale);
+}
+
+ScaledGenerator ScaledGenerator::from_generator(const MatrixXd& f, const VectorXd& scale) {
+  check_sizes(f, MatrixXd(0, f.cols()), scale);
+  MatrixXd fs = scale.cwiseInverse().asDiagonal() * f * scale.asDiagonal();
+  const double norm = Eigen::JacobiSVD<MatrixXd>(fs).singularValues()[0];
+  if (norm > 0.0) fs /= norm;
+  return ScaledGenerator(std::move(fs), scale, norm);
+}
+
+ObservabilityAnalysis ScaledGenerator::analyse(const MatrixXd& h, double tolerance) const {
+  check_tolerance(tolerance);
+  if (h.cols() != normalised_.cols())
+    throw std::invalid_argument("observability: H has " + std::to_string(h.cols()) +
+                                " columns for " + std::to_string(normalised_.cols()) + " states");
+  if (!h.allFinite()) throw std::invalid_argument("observability: non-finite entry in H");
+  return staircase(normalised_, unit_scaled_rows(h, scale_), tolerance);
+}
+
+ObservabilityAnalysis analyse_observability_generator(const MatrixXd& f, const MatrixXd& h,
+                                                      const VectorXd& scale, double tolerance) {
+  return ScaledGenerator::from_generator(f, scale).analyse(h, tolerance);
+}
+
+ObservabilityAnalysis analyse_observability(const MatrixXd& a, const MatrixXd& h, double dt,
+                                            const VectorXd& scale, double tolerance) {
+  return ScaledGenerator::from_discrete(a, dt, scale).analyse(h, tolerance);
+}
+
+int observability_rank(const StateMat& a, const MeasJac& h, double dt,
+                       const Eigen::Matrix<double, reduced::kStateSize, 1>& scale,
+                       double tolerance, std::vector<double>* singular_values) {
+  ObservabilityAnalysis r = analyse_observability(a, h, dt, scale, tolerance);
+  if (singular_values) *singular_values = std::move(r.pivots);
+  return r.rank;
+}
+
+int stacked_observability_rank(const MatrixXd& a, const MatrixXd& h, double dt,
+                               const VectorXd& scale, double tolerance,
+                               std::vector<double>* singular_values) {
+  check_tolerance(tolerance);
+  const MatrixXd f = generator_of(a, dt);
+  check_sizes(f, h, scale);
+  const MatrixXd fs = scale.cwiseInverse().asDiagonal() * f * scale.asDiagonal();
+  MatrixXd block = unit_scaled_rows(h, scale);
+  const Eigen::Index n = f.rows(), m = block.rows();
+  if (m == 0) {
+    if (singular_values) singular_values->clear();
+    return 0;
+  }
+  MatrixXd o(n * m, n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    o.middleRows(k * m, m) = block;
+    block = block * fs;
+    const double norm = block.norm();
+    if (norm == 0.0) {
+      o.bottomRows((n - k - 1) * m).setZero();
+      break;
+    }
+    block /= norm;
+  }
+  const Eigen::BDCSVD<MatrixXd> svd(o);
+  const VectorXd& sv = svd.singularValues();
+  int rank = 0;
+  for (Eigen::Index k = 0; k < sv.size(); ++k)
+    if (sv[k] > tolerance * sv[0]) ++rank;
+  if (singular_values) {
+    singular_values->resize(sv.size());
+    for (Eigen::Index k = 0; k < sv.size(); ++k) (*singular_values)[k] = sv[k] / sv[0];
+  }
+  return rank;
+}
+
+int naive_observability_rank(const MatrixXd& a, const MatrixXd& h) {
+  const Eigen::Index n = a.rows(), m = h.rows();
+  if (a.cols() != n || h.cols() != n)
+    throw std::invalid_argument("observability: inconsistent sizes of A and H");
+  MatrixXd o(n * m, n);
+  MatrixXd block = h;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    o.middleRows(k * m, m) = block;
+    block = block * a;
+  }
+  // MATLAB's rank(O): singular values above max(size(O)) eps(sigma_max).
+  Eigen::BDCSVD<MatrixXd> svd(o);
+  svd.setThreshold(static_cast<double>(std::max(o.rows(), o.cols())) *
+                   std::numeric_limits<double>::epsilon());
+  return static_cast<int>(svd.rank());
+}
+
+std::string ObservabilitySettings::validate() const {
+  if (!(time_step > 0.0) || !std::isfinite(time_step)) return "time step must be > 0";
+  if (!(gravity > 0.0) || !std::isfinite(gravity)) return "gravity must be > 0";
+  if (!(tolerance > 0.0 && tolerance < 1.0)) return "tolerance must be in (0, 1)";
+  for (int k = 0; k < reduced::kStateSize; ++k)
+    if (!(scale[k] > 0.0) || !std::isfinite(scale[k]))
+      return "scale of " + std::string(reduced::state_names()[k]) + " must be finite and > 0";
+  return {};
+}
+
+ObservabilityAnalysis analyse_observability_at(const reduced::ReducedModel& model,
+                                               const MeasurementSet& set,
+                                               const reduced::StateVec& x,
+                                               const ObservabilitySettings& settings) {
+  if (const std::string why = settings.validate(); !why.empty())
+    throw std::invalid_argument("observability settings: " + why);
+  StateMat a;
+  propagate(model, x, settings.time_step, &a);
+  MeasVec h;
+  MeasJac hj;
+  measure(model, set, settings.gravity, x, &h, &hj);
+  return analyse_observability(a, hj, settings.time_step, settings.scale, settings.tolerance);
+}
+
+}  // namespace ridesense::estimation

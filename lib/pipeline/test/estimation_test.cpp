@@ -1,0 +1,152 @@
+#include "pipeline/estimation.h"
+
+#include <filesystem>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include "io/config_loader.h"
+#include "io/hdf5_file.h"
+#include "io/tuning_file.h"
+#include "pipeline/generate.h"
+#include "pipeline/tuneq.h"
+#include "reduced/fit.h"
+
+namespace ridesense::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSource = RIDESENSE_SOURCE_DIR;
+
+/// Three 2.5 s runs: symmetric 5 cm bump, 10 cm pothole on the left, 10 cm bump both sides.
+class EstimationTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::temp_directory_path() / ("ridesense_estimation_" + std::to_string(::getpid())));
+    fs::remove_all(*dir_);
+    const auto vehicle = io::load_vehicle(kSource + "/configs/vehicle.yaml");
+    sensors_ = new io::LoadedSensors(io::load_sensors(kSource + "/configs/sensors.yaml"));
+    const auto scenarios = io::load_scenarios_from_string(
+        "format: ridesense-scenarios\nversion: 1\ndefaults: {obstacle_time_s: 0.5, duration_s: 2.5}\nruns:\n"
+        "  - {shape: bump, speed_mps: 10.0, height_m: 0.05, length_m: 1.0, side: both}\n"
+        "  - {shape: pothole, speed_mps: 7.5, height_m: 0.10, length_m: 1.0, side: left}\n"
+        "  - {shape: bump, speed_mps: 10.0, height_m: 0.10, length_m: 1.0, side: both}\n",
+        "estimation_test.yaml");
+    GenerateOptions options;
+    options.output_dir = dir_->string();
+    options.jobs = 2;
+    const auto summary = generate_reference_dataset(vehicle, *sensors_, scenarios, options);
+    ASSERT_EQ(summary.count(RunStatus::kDone), 3);
+    for (const auto& run : scenarios.runs)
+      refs_.push_back(io::read_reference_file(reference_path(dir_->string(), run.id)));
+    const multibody::VehicleModel mb(vehicle.parameters);
+    model_ = new reduced::ReducedModel(reduced::fit_reduced_model(mb).parameters);
+    TuneOptions tune;
+    tune.optimise = false;  // sigma^2(zr_dot) of eq. 64
+    tuning_ = new estimation::TuningParameters(tune_estimators(*model_, refs_, sensors_->parameters, 9.81, tune));
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+    delete model_;
+    delete tuning_;
+    delete sensors_;
+    refs_.clear();
+  }
+  static fs::path* dir_;
+  static io::LoadedSensors* sensors_;
+  static std::vector<io::ReferenceFile> refs_;
+  static reduced::ReducedModel* model_;
+  static estimation::TuningParameters* tuning_;
+};
+fs::path* EstimationTest::dir_ = nullptr;
+io::LoadedSensors* EstimationTest::sensors_ = nullptr;
+std::vector<io::ReferenceFile> EstimationTest::refs_;
+reduced::ReducedModel* EstimationTest::model_ = nullptr;
+estimation::TuningParameters* EstimationTest::tuning_ = nullptr;
+
+TEST_F(EstimationTest, TuningHasASymmetricPositiveSemiDefiniteQAndTheExpectedR) {
+  ASSERT_EQ(tuning_->estimators.size(), 2u);
+  const auto& e2 = tuning_->estimators[1];
+  EXPECT_EQ(e2.name, "imu+deflection");
+  ASSERT_EQ(e2.noise_variance.size(), 17u);
+  EXPECT_DOUBLE_EQ(e2.noise_variance[0], 0.45 * 0.45);
+  EXPECT_DOUBLE_EQ(e2.noise_variance[2], 0.011 * 0.011);
+  EXPECT_DOUBLE_EQ(e2.noise_variance[13], 0.01 * 0.01);
+  const estimation::StateMat& q = e2.process_noise;
+  EXPECT_EQ(q, q.transpose());
+  Eigen::SelfAdjointEigenSolver<estimation::StateMat> eig(q);
+  EXPECT_GE(eig.eigenvalues().minCoeff(), -1e-12 * q.cwiseAbs().maxCoeff());
+  EXPECT_GT(e2.contact_rate_variance_eq64, 0.0);
+  EXPECT_EQ(tuning_->process_noise_pairs, 3 * 2500);
+}
+
+TEST_F(EstimationTest, CovarianceStaysSymmetricPositiveDefiniteOverATenCentimetreRun) {
+  for (int e = 0; e < 2; ++e) {
+    const io::ReferenceFile& ref = refs_[1];  // 10 cm pothole, one side: contact is lost
+    const auto settings = ekf_settings(*model_, *tuning_, tuning_->estimators[e], 9.81);
+    const auto ys = measurement_vectors(settings.measurements, ref, *model_);
+    estimation::Ekf ekf(*model_, settings);
+    for (long n = 1; n < static_cast<long>(ref.truth_time.rows); ++n) {
+      ASSERT_TRUE(ekf.predict()) << ekf.error();
+      if (n % 4 == 0) {
+        const auto r = ekf.update(ys[n / 4]);
+        ASSERT_TRUE(r.ok) << r.error;
+        ASSERT_EQ(ekf.covariance(), ekf.covariance().transpose());
+        ASSERT_EQ(Eigen::LLT<estimation::StateMat>(ekf.covariance()).info(), Eigen::Success) << "t = " << ekf.time();
+      }
+    }
+  }
+}
+
+TEST_F(EstimationTest, DeflectionIsEstimatedWellBelowTheSensorNoiseOnASymmetricBump) {
+  const io::ReferenceFile& ref = refs_[0];
+  const auto truth = truth_states(ref);
+  for (int e = 0; e < 2; ++e) {
+    const auto settings = ekf_settings(*model_, *tuning_, tuning_->estimators[e], 9.81);
+    const auto out = estimation::run_filter(*model_, settings, measurement_vectors(settings.measurements, ref, *model_),
+                                            static_cast<long>(truth.size()) - 1);
+    ASSERT_TRUE(out.ok) << out.error;
+    const RunErrors err = run_errors(out, truth);
+    RecordProperty("deflection_rmse_estimator" + std::to_string(e + 1), std::to_string(err.suspension_deflection));
+    EXPECT_LT(err.suspension_deflection, 0.01 / 3) << "estimator " << e + 1;  // sensor sigma 0.01 m
+    EXPECT_LT(err.pitch, 2e-3);
+  }
+}
+
+TEST_F(EstimationTest, EstimateFileRoundTrip) {
+  const auto settings = ekf_settings(*model_, *tuning_, tuning_->estimators[0], 9.81);
+  const auto out = estimation::run_filter(*model_, settings, measurement_vectors(settings.measurements, refs_[0], *model_),
+                                          static_cast<long>(refs_[0].truth_time.rows) - 1);
+  const std::string path = (*dir_ / "estimate" / "imu.h5").string();
+  write_estimate_file(path, out, settings.measurements, "imu", refs_[0].path, "fp", "mh", "th", {});
+  io::Hdf5Reader r(path);
+  r.require_format("ridesense-estimate", 1);
+  const io::Table x = r.read_table("/estimate/state", reduced::kStateSize, out.time.size());
+  EXPECT_EQ(x.columns[reduced::StateIndex::kZr], "zr_FL");
+  EXPECT_EQ(x.at(10, 3), out.state[10][3]);
+  const io::Table nu = r.read_table("/innovation/innovation", settings.measurements.size(), out.update_time.size());
+  EXPECT_EQ(nu.columns[0], "accel_y");
+  EXPECT_EQ(r.string_attribute("/", "estimator"), "imu");
+}
+
+TEST_F(EstimationTest, MismatchedTuningRowsAndHashesAreRejected) {
+  estimation::EstimatorTuning broken = tuning_->estimators[1];
+  broken.measurement_rows[0] = "gyro_x";
+  EXPECT_THROW(ekf_settings(*model_, *tuning_, broken, 9.81), std::invalid_argument);
+  broken = tuning_->estimators[1];
+  broken.noise_variance.pop_back();
+  EXPECT_THROW(ekf_settings(*model_, *tuning_, broken, 9.81), std::invalid_argument);
+  estimation::TuningParameters t = *tuning_;
+  t.vehicle_hash = "0123456789abcdef";
+  t.model_hash = "0123456789abcdef";
+  const std::string path = (*dir_ / "tuning.yaml").string();
+  io::write_tuning_file(path, t);
+  const io::TuningFile file = io::read_tuning_file(path);
+  EXPECT_THROW(io::check_tuning_matches_model(file, "fedcba9876543210", false), io::ConfigError);
+  EXPECT_NO_THROW(io::check_tuning_matches_model(file, "fedcba9876543210", true));
+}
+
+}  // namespace
+}  // namespace ridesense::pipeline

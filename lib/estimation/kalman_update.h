@@ -25,7 +25,11 @@ struct KalmanUpdate {
   /// x += K (y - h);  P = (I - K H) P (I - K H)^T + K R K^T, symmetrised. R diagonal (r).
   /// Returns false (error set) if S or the new P is not positive definite or not finite.
   bool apply(Vec* x, Mat* p, const MVec& y, const MVec& h, const HMat& hj, const MVec& r) {
-    const Gain u = (*p) * hj.transpose();  // U = P H^T
+    // U = P H^T, column by column over the non-zeros of H (measurement rows touch few states).
+    Gain u = Gain::Zero(N, hj.rows());
+    for (int r = 0; r < hj.rows(); ++r)
+      for (int c = 0; c < N; ++c)
+        if (hj(r, c) != 0.0) u.col(r).noalias() += hj(r, c) * p->col(c);
     MMat s = hj * u;
     s.diagonal() += r;
     Eigen::LLT<MMat> s_llt(s);

@@ -1,0 +1,464 @@
+#include "pipeline/observability_report.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "io/reference_file.h"
+#include "pipeline/estimation.h"
+
+namespace ridesense::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+using estimation::MeasurementSet;
+using reduced::StateVec;
+
+constexpr double kDatasetScaleFloor = 1e-3;  ///< of the physical scale, for states that never move
+
+/// The sampled truth states of one reference file.
+struct SampledRun {
+  std::string id, path;
+  std::vector<StateVec> states;
+  std::vector<double> time;  ///< [s]
+  std::vector<RunPhase> phase;
+};
+
+SampledRun sample_run(const std::string& path, double stride) {
+  const io::ReferenceFile ref = io::read_reference_file(path);
+  const estimation::TruthRun truth = truth_states(ref);
+  SampledRun run;
+  run.id = ref.scenario_id;
+  run.path = path;
+  const std::size_t n = ref.truth_time.rows;
+  const double step = n > 1 ? ref.truth_time.at(1, 0) - ref.truth_time.at(0, 0) : stride;
+  const std::size_t every = std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(stride / step)));
+  const bool flat = ref.scenario.shape == vehicle::ObstacleShape::kFlat;
+  for (std::size_t k = 0; k < n; k += every) {
+    const double t = ref.truth_time.at(k, 0);
+    bool airborne = false;
+    for (std::size_t i = 0; i < 4; ++i) airborne |= !(ref.tyre_force.at(k, i) > 0.0);
+    run.states.push_back(truth[k]);
+    run.time.push_back(t);
+    run.phase.push_back(flat || t < ref.scenario.obstacle_time ? RunPhase::kRest
+                        : airborne                            ? RunPhase::kAirborne
+                                                              : RunPhase::kContact);
+  }
+  return run;
+}
+
+/// Runs `work(k)` for k in [0, count) on `jobs` threads; rethrows the first error as thrown.
+template <class Work>
+void parallel_for(std::size_t count, int jobs, Work work) {
+  std::atomic<std::size_t> next{0};
+  std::mutex error_mutex;
+  std::exception_ptr first_error;
+  auto worker = [&]() {
+    for (std::size_t k = next++; k < count; k = next++) {
+      try {
+        work(k);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!first_error) first_error = std::current_exception();
+        next = count;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 1; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (first_error) std::rethrow_exception(first_error);
+}
+
+/// Standard deviation of each state over all samples, floored.
+StateVec dataset_spread(const std::vector<SampledRun>& runs) {
+  StateVec sum = StateVec::Zero(), sum_sq = StateVec::Zero();
+  double count = 0;
+  for (const auto& r : runs)
+    for (const StateVec& x : r.states) {
+      sum += x;
+      count += 1;
+    }
+  const StateVec mean = sum / std::max(1.0, count);
+  for (const auto& r : runs)
+    for (const StateVec& x : r.states) sum_sq += (x - mean).cwiseAbs2();
+  const StateVec spread = (sum_sq / std::max(1.0, count - 1)).cwiseSqrt();
+  return spread.cwiseMax(kDatasetScaleFloor * estimation::physical_state_scale());
+}
+
+std::string tol_text(double t) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", t);
+  return b;
+}
+std::string sci(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1e", v);
+  return b;
+}
+std::string full(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error(path + ": cannot write");
+    out << text;
+    if (!out.flush()) throw std::runtime_error(path + ": write failed");
+  }
+  fs::rename(tmp, path);
+}
+
+std::string paper_text(const io::PaperTables& paper, const SetObservability& s) {
+  if (s.paper_key.empty()) return "30 (text)";  // section 4.2: the estimators are always observable
+  const auto text = paper.text(s.paper_key);
+  return text ? *text : "-";
+}
+
+}  // namespace
+
+std::string ObservabilityOptions::validate() const {
+  if (data_dir.empty()) return "--data: empty folder name";
+  if (!(stride > 0.0) || !std::isfinite(stride)) return "--stride-ms must be > 0";
+  if (!(tolerance > 0.0 && tolerance < 1.0)) return "--tolerance must be in (0, 1)";
+  for (double t : sensitivity)
+    if (!(t > 0.0 && t < 1.0)) return "sensitivity tolerance " + tol_text(t) + " must be in (0, 1)";
+  if (!(gravity > 0.0) || !std::isfinite(gravity)) return "--gravity must be > 0";
+  if (!(time_step > 0.0) || !std::isfinite(time_step)) return "time step must be > 0";
+  if (jobs < 1) return "--jobs must be >= 1";
+  return {};
+}
+
+void RankRange::add(int rank) {
+  if (count == 0) {
+    min = max = rank;
+  } else {
+    min = std::min(min, rank);
+    max = std::max(max, rank);
+  }
+  ++count;
+}
+
+void RankRange::merge(const RankRange& other) {
+  if (other.count == 0) return;
+  if (count == 0) {
+    *this = other;
+    return;
+  }
+  min = std::min(min, other.min);
+  max = std::max(max, other.max);
+  count += other.count;
+}
+
+std::string RankRange::text() const {
+  if (count == 0) return "-";
+  if (min == max) return std::to_string(min);
+  return std::to_string(min) + "-" + std::to_string(max);
+}
+
+std::vector<MeasurementSet> observability_report_sets() {
+  std::vector<MeasurementSet> sets = estimation::observability_sets();
+  sets.push_back(estimation::make_measurement_set("imu+zcg+hc+zr"));     // estimator 1 (eq. 62)
+  sets.push_back(estimation::make_measurement_set("imu+zcg+hc+zr+dl"));  // estimator 2
+  return sets;
+}
+
+std::string paper_rank_key(const std::string& set_name) {
+  for (const MeasurementSet& s : estimation::observability_sets()) {
+    if (s.name != set_name) continue;
+    const bool constraint = ("+" + set_name + "+").find("+hc+") != std::string::npos;
+    return std::string(constraint ? "table9" : "table8") + "_observability_rank." + set_name;
+  }
+  return "";
+}
+
+StateRanks state_observability_ranks(const reduced::ReducedModel& model,
+                                     const std::vector<MeasurementSet>& sets, const StateVec& x,
+                                     double time_step, double gravity, const StateVec& scale,
+                                     const std::vector<double>& tolerances,
+                                     double reference_tolerance, bool cross_check) {
+  if (!x.allFinite()) throw std::invalid_argument("non-finite state");
+  estimation::StateMat a;
+  estimation::propagate(model, x, time_step, &a);
+  const auto generator = estimation::ScaledGenerator::from_discrete(a, time_step, scale);
+  StateRanks out;
+  out.rank.resize(sets.size());
+  out.smallest_pivot.assign(sets.size(), 1.0);
+  out.largest_rejected.assign(sets.size(), 0.0);
+  for (std::size_t s = 0; s < sets.size(); ++s) {
+    estimation::MeasVec h;
+    estimation::MeasJac hj;
+    estimation::measure(model, sets[s], gravity, x, &h, &hj);
+    for (double tol : tolerances) {
+      const estimation::ObservabilityAnalysis r = generator.analyse(hj, tol);
+      out.rank[s].push_back(r.rank);
+      if (tol == reference_tolerance) {
+        for (double p : r.pivots) out.smallest_pivot[s] = std::min(out.smallest_pivot[s], p);
+        out.largest_rejected[s] = r.largest_rejected;
+      }
+    }
+    if (cross_check) {
+      out.stacked.push_back(
+          estimation::stacked_observability_rank(a, hj, time_step, scale, reference_tolerance));
+      out.naive.push_back(estimation::naive_observability_rank(a, hj));
+    }
+  }
+  return out;
+}
+
+ObservabilityReport run_observability_analysis(const reduced::ReducedModel& model,
+                                               const ObservabilityOptions& options) {
+  if (const std::string why = options.validate(); !why.empty()) throw std::invalid_argument(why);
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!fs::is_directory(options.data_dir))
+    throw std::invalid_argument(options.data_dir + ": not a folder");
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(options.data_dir))
+    if (e.path().extension() == ".h5") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw std::invalid_argument(options.data_dir + ": no reference files (*.h5)");
+
+  ObservabilityReport report;
+  report.options = options;
+  report.tolerances = options.sensitivity;
+  report.tolerances.push_back(options.tolerance);
+  std::sort(report.tolerances.begin(), report.tolerances.end(), std::greater<double>());
+  report.tolerances.erase(std::unique(report.tolerances.begin(), report.tolerances.end()),
+                          report.tolerances.end());
+  const std::size_t nt = report.tolerances.size();
+  const std::size_t t_default =
+      std::find(report.tolerances.begin(), report.tolerances.end(), options.tolerance) -
+      report.tolerances.begin();
+
+  // Pass 1: the sampled truth states of every file (I/O only).
+  std::vector<SampledRun> runs(files.size());
+  parallel_for(files.size(), options.jobs,
+               [&](std::size_t k) { runs[k] = sample_run(files[k], options.stride); });
+  report.scale = options.dataset_scale ? dataset_spread(runs) : estimation::physical_state_scale();
+
+  // Pass 2: the ranks of every sampled state (numerics only, one task per state).
+  const std::vector<MeasurementSet> sets = observability_report_sets();
+  struct Task {
+    std::size_t run, sample;
+  };
+  std::vector<Task> tasks;
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    for (std::size_t k = 0; k < runs[r].states.size(); ++k) tasks.push_back({r, k});
+  std::vector<StateRanks> results(tasks.size());
+  parallel_for(tasks.size(), options.jobs, [&](std::size_t k) {
+    const SampledRun& run = runs[tasks[k].run];
+    try {
+      results[k] = state_observability_ranks(model, sets, run.states[tasks[k].sample],
+                                             options.time_step, options.gravity, report.scale,
+                                             report.tolerances, options.tolerance,
+                                             options.cross_check);
+    } catch (const std::exception& e) {
+      char b[64];
+      std::snprintf(b, sizeof b, " at t = %.3f s: ", run.time[tasks[k].sample]);
+      throw std::runtime_error(run.path + b + e.what());
+    }
+  });
+
+  // The exact static equilibrium of the reduced model, for reference.
+  const StateRanks at_static = state_observability_ranks(
+      model, sets, model.static_state(), options.time_step, options.gravity, report.scale,
+      report.tolerances, options.tolerance, false);
+
+  // Aggregation, in file and time order (independent of the number of threads).
+  report.sets.resize(sets.size());
+  for (std::size_t s = 0; s < sets.size(); ++s) {
+    report.sets[s].set = sets[s].name;
+    report.sets[s].paper_key = paper_rank_key(sets[s].name);
+    report.sets[s].by_tolerance.resize(nt);
+    report.sets[s].rest_by_tolerance.resize(nt);
+    report.sets[s].static_by_tolerance = at_static.rank[s];
+    report.sets[s].static_rank = at_static.rank[s][t_default];
+  }
+  report.runs.resize(runs.size());
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    report.runs[r].id = runs[r].id;
+    report.runs[r].path = runs[r].path;
+    report.runs[r].sets.resize(sets.size());
+  }
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    const SampledRun& run = runs[tasks[k].run];
+    const RunPhase phase = run.phase[tasks[k].sample];
+    const StateRanks& sr = results[k];
+    RunObservability& rr = report.runs[tasks[k].run];
+    ++rr.samples;
+    ++report.samples;
+    if (phase == RunPhase::kRest) {
+      ++rr.rest_samples;
+      ++report.rest_samples;
+    } else if (phase == RunPhase::kAirborne) {
+      ++rr.airborne_samples;
+      ++report.airborne_samples;
+    }
+    for (std::size_t s = 0; s < sets.size(); ++s) {
+      SetObservability& so = report.sets[s];
+      const int rank = sr.rank[s][t_default];
+      so.all.add(rank);
+      (phase == RunPhase::kRest      ? so.rest
+       : phase == RunPhase::kContact ? so.contact
+                                     : so.airborne)
+          .add(rank);
+      rr.sets[s].add(rank);
+      for (std::size_t t = 0; t < nt; ++t) {
+        so.by_tolerance[t].add(sr.rank[s][t]);
+        if (phase == RunPhase::kRest) so.rest_by_tolerance[t].add(sr.rank[s][t]);
+      }
+      so.smallest_pivot = std::min(so.smallest_pivot, sr.smallest_pivot[s]);
+      so.largest_rejected = std::max(so.largest_rejected, sr.largest_rejected[s]);
+      if (options.cross_check) {
+        so.stacked.add(sr.stacked[s]);
+        so.naive.add(sr.naive[s]);
+      }
+    }
+  }
+  report.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+std::string format_observability_report(const ObservabilityReport& report,
+                                        const io::PaperTables& paper) {
+  const ObservabilityOptions& o = report.options;
+  std::string out = "Observability rank of O (eq. 60, n = 30), Tables 8-9: min-max over " +
+                    std::to_string(report.samples) + " sampled truth states of " +
+                    std::to_string(report.runs.size()) + " runs (every " + tol_text(o.stride * 1e3) +
+                    " ms; " + std::to_string(report.rest_samples) + " at rest before the obstacle, " +
+                    std::to_string(report.airborne_samples) +
+                    " with a wheel airborne)\nscaled orthogonal staircase on F = (A - I)/dt, "
+                    "relative tolerance " + tol_text(o.tolerance) + ", scale " +
+                    (o.dataset_scale ? "dataset spread" : "physical") + "\n\n";
+  out += "| set | paper | ours | at rest | moving, in contact | wheel airborne | static eq. |";
+  if (o.cross_check) out += " naive raw O | stacked scaled O |";
+  out += " smallest pivot | largest rejected |\n|---|---|---|---|---|---|---|";
+  if (o.cross_check) out += "---|---|";
+  out += "---|---|\n";
+  for (const SetObservability& s : report.sets) {
+    out += "| " + s.set + " | " + paper_text(paper, s) + " | " + s.all.text() + " | " +
+           s.rest.text() + " | " + s.contact.text() + " | " + s.airborne.text() + " | " +
+           std::to_string(s.static_rank) + " |";
+    if (o.cross_check) out += " " + s.naive.text() + " | " + s.stacked.text() + " |";
+    out += " " + sci(s.smallest_pivot) + " | " + sci(s.largest_rejected) + " |\n";
+  }
+  out += "\nSensitivity to the tolerance: all states (at rest; static equilibrium)\n\n| set | paper |";
+  for (double t : report.tolerances)
+    out += " " + tol_text(t) + (t == o.tolerance ? " (default)" : "") + " |";
+  out += "\n|---|---|";
+  for (std::size_t t = 0; t < report.tolerances.size(); ++t) out += "---|";
+  out += "\n";
+  for (const SetObservability& s : report.sets) {
+    out += "| " + s.set + " | " + paper_text(paper, s) + " |";
+    for (std::size_t t = 0; t < report.tolerances.size(); ++t)
+      out += " " + s.by_tolerance[t].text() + " (" + s.rest_by_tolerance[t].text() + "; " +
+             std::to_string(s.static_by_tolerance[t]) + ") |";
+    out += "\n";
+  }
+  return out;
+}
+
+void write_observability_report(const ObservabilityReport& report, const io::PaperTables& paper,
+                                const std::string& output_dir) {
+  fs::create_directories(output_dir);
+  const fs::path dir(output_dir);
+  const ObservabilityOptions& o = report.options;
+  write_text_file((dir / "ranks.md").string(), format_observability_report(report, paper));
+
+  std::string csv =
+      "set,paper_key,paper,min,max,rest_min,rest_max,contact_min,contact_max,airborne_min,"
+      "airborne_max,static";
+  for (double t : report.tolerances)
+    csv += ",tol_" + tol_text(t) + "_min,tol_" + tol_text(t) + "_max,tol_" + tol_text(t) +
+           "_rest_min,tol_" + tol_text(t) + "_rest_max,tol_" + tol_text(t) + "_static";
+  csv += ",naive_min,naive_max,stacked_min,stacked_max,smallest_pivot,largest_rejected,samples\n";
+  auto range_csv = [](const RankRange& r) {
+    return r.count ? std::to_string(r.min) + "," + std::to_string(r.max) : std::string(",");
+  };
+  for (const SetObservability& s : report.sets) {
+    csv += s.set + "," + s.paper_key + "," + paper_text(paper, s) + "," + range_csv(s.all) + "," +
+           range_csv(s.rest) + "," + range_csv(s.contact) + "," + range_csv(s.airborne) + "," +
+           std::to_string(s.static_rank);
+    for (std::size_t t = 0; t < report.tolerances.size(); ++t)
+      csv += "," + range_csv(s.by_tolerance[t]) + "," + range_csv(s.rest_by_tolerance[t]) + "," +
+             std::to_string(s.static_by_tolerance[t]);
+    csv += "," + range_csv(s.naive) + "," + range_csv(s.stacked) + "," + full(s.smallest_pivot) +
+           "," + full(s.largest_rejected) + "," + std::to_string(s.all.count) + "\n";
+  }
+  write_text_file((dir / "ranks.csv").string(), csv);
+
+  // JSON keyed like configs/paper_tables.yaml, then the details.
+  std::string json = "{\n";
+  for (const char* table : {"table8_observability_rank", "table9_observability_rank"}) {
+    json += std::string("  \"") + table + "\": {";
+    bool first = true;
+    for (const SetObservability& s : report.sets) {
+      if (s.paper_key.rfind(table, 0) != 0) continue;
+      json += std::string(first ? "" : ",") + "\n    \"" + s.set + "\": \"" + s.all.text() + "\"";
+      first = false;
+    }
+    json += "\n  },\n";
+  }
+  json += "  \"tolerance\": " + full(o.tolerance) + ",\n  \"tolerances\": [";
+  for (std::size_t t = 0; t < report.tolerances.size(); ++t)
+    json += (t ? ", " : "") + full(report.tolerances[t]);
+  json += "],\n  \"stride_s\": " + full(o.stride) + ",\n  \"time_step_s\": " + full(o.time_step) +
+          ",\n  \"gravity\": " + full(o.gravity) + ",\n  \"scale_kind\": \"" +
+          (o.dataset_scale ? "dataset" : "physical") + "\",\n  \"scale\": [";
+  for (int k = 0; k < reduced::kStateSize; ++k) json += (k ? ", " : "") + full(report.scale[k]);
+  json += "],\n  \"runs\": " + std::to_string(report.runs.size()) +
+          ",\n  \"samples\": " + std::to_string(report.samples) +
+          ",\n  \"rest_samples\": " + std::to_string(report.rest_samples) +
+          ",\n  \"airborne_samples\": " + std::to_string(report.airborne_samples) +
+          ",\n  \"sets\": [";
+  auto range_json = [](const RankRange& r) {
+    if (r.count == 0) return std::string("null");
+    return "{\"min\": " + std::to_string(r.min) + ", \"max\": " + std::to_string(r.max) +
+           ", \"text\": \"" + r.text() + "\", \"samples\": " + std::to_string(r.count) + "}";
+  };
+  for (std::size_t i = 0; i < report.sets.size(); ++i) {
+    const SetObservability& s = report.sets[i];
+    json += std::string(i ? "," : "") + "\n    {\"set\": \"" + s.set + "\", \"paper_key\": \"" +
+            s.paper_key + "\", \"paper\": \"" + paper_text(paper, s) + "\",\n     \"all\": " +
+            range_json(s.all) + ",\n     \"rest\": " + range_json(s.rest) +
+            ",\n     \"contact\": " + range_json(s.contact) +
+            ",\n     \"airborne\": " + range_json(s.airborne) +
+            ",\n     \"static\": " + std::to_string(s.static_rank) + ",\n     \"by_tolerance\": {";
+    for (std::size_t t = 0; t < report.tolerances.size(); ++t)
+      json += std::string(t ? ", " : "") + "\"" + tol_text(report.tolerances[t]) +
+              "\": {\"all\": \"" + s.by_tolerance[t].text() + "\", \"rest\": \"" +
+              s.rest_by_tolerance[t].text() + "\", \"static\": " +
+              std::to_string(s.static_by_tolerance[t]) + "}";
+    json += "},\n     \"naive\": " + range_json(s.naive) + ", \"stacked\": " + range_json(s.stacked) +
+            ",\n     \"smallest_pivot\": " + full(s.smallest_pivot) +
+            ", \"largest_rejected\": " + full(s.largest_rejected) + "}";
+  }
+  json += "\n  ]\n}\n";
+  write_text_file((dir / "ranks.json").string(), json);
+
+  std::string runs = "scenario,samples,rest_samples,airborne_samples";
+  for (const SetObservability& s : report.sets) runs += "," + s.set + "_min," + s.set + "_max";
+  runs += "\n";
+  for (const RunObservability& r : report.runs) {
+    runs += r.id + "," + std::to_string(r.samples) + "," + std::to_string(r.rest_samples) + "," +
+            std::to_string(r.airborne_samples);
+    for (const RankRange& rr : r.sets) runs += "," + range_csv(rr);
+    runs += "\n";
+  }
+  write_text_file((dir / "runs.csv").string(), runs);
+}
+
+}  // namespace ridesense::pipeline

@@ -17,18 +17,29 @@ constexpr int kN = reduced::kStateSize;
 }  // namespace
 
 StateVec propagate(const reduced::ReducedModel& model, const StateVec& x, double dt,
-                   StateMat* a) {
+                   StateMat* a, TimeUpdateFactors* factors) {
   reduced::ModelDerivatives dyn;
-  model.accelerations(x, &dyn, a != nullptr);  // eq. 54
+  model.accelerations(x, &dyn, a != nullptr || factors != nullptr);  // eq. 54
   StateVec next = x;
   next.segment<7>(StateIndex::kZDot) += dt * dyn.z_ddot;                          // eq. 56
   next.segment<7>(StateIndex::kZ) += dt * x.segment<7>(StateIndex::kZDot);
   next.segment<4>(StateIndex::kDl) += dt * x.segment<4>(StateIndex::kDlDot);
   next.segment<4>(StateIndex::kZr) += dt * x.segment<4>(StateIndex::kZrDot);
   reduced::ModelDerivatives rates;
-  model.strut_rates(next, &rates, a != nullptr);                                 // eq. 55
+  model.strut_rates(next, &rates, a != nullptr || factors != nullptr);            // eq. 55
   next.segment<4>(StateIndex::kDlDot) = rates.dl_dot;
   next.segment<4>(StateIndex::kZrDot) = next.segment<4>(StateIndex::kZDot + StateIndex::kWheel);  // eq. 57
+  if (factors) {
+    factors->dt = dt;
+    factors->inverse_mass = dyn.inverse_mass;
+    factors->force_jacobian = dyn.force_jacobian;
+    factors->inverse_mass_rate = dyn.inverse_mass_rate;
+    factors->strut_rate_jacobian = rates.dl_dot_jacobian;
+    factors->force_nonzeros.clear();
+    for (int c = 0; c < kN; ++c)
+      for (int r = 0; r < 7; ++r)
+        if (dyn.force_jacobian(r, c) != 0.0) factors->force_nonzeros.emplace_back(r, c);
+  }
   if (!a) return next;
   StateMat& j = *a;
   j.setZero();
@@ -80,6 +91,56 @@ StateMat propagate_covariance(const StateMat& a, const StateMat& p, double dt) {
   return out;
 }
 
+namespace {
+
+/// Y = B X for the 11 distinct velocity rows B of A, X with 30 rows (see TimeUpdateFactors).
+template <int K>
+Eigen::Matrix<double, 11, K> apply_velocity_rows(const TimeUpdateFactors& f,
+                                                 const Eigen::Matrix<double, kN, K>& x) {
+  // z_dot rows: X_zdot + dt (M^-1 (D X) + C X_dl).
+  Eigen::Matrix<double, 7, K> dx = Eigen::Matrix<double, 7, K>::Zero();
+  for (const auto& [r, c] : f.force_nonzeros) dx.row(r) += f.force_jacobian(r, c) * x.row(c);
+  Eigen::Matrix<double, 7, K> jx = f.inverse_mass.lazyProduct(dx);
+  jx.noalias() += f.inverse_mass_rate.lazyProduct(x.template middleRows<4>(StateIndex::kDl));
+  Eigen::Matrix<double, 11, K> y;
+  y.template topRows<7>() = x.template middleRows<7>(StateIndex::kZDot) + f.dt * jx;
+  // dl_dot rows: J_c over the rows of z_dot- (just computed) and of dl- = dl + dt dl_dot.
+  for (int i = 0; i < 4; ++i) {
+    auto row = y.row(7 + i);
+    row.setZero();
+    for (int j = 0; j < 7; ++j) {
+      const double g = f.strut_rate_jacobian(i, StateIndex::kZDot + j);
+      if (g != 0.0) row += g * y.row(j);
+    }
+    const double g = f.strut_rate_jacobian(i, StateIndex::kDl + i);
+    if (g != 0.0)
+      row += g * (x.row(StateIndex::kDl + i) + f.dt * x.row(StateIndex::kDlDot + i));
+  }
+  return y;
+}
+
+}  // namespace
+
+StateMat propagate_covariance(const TimeUpdateFactors& f, const StateMat& p) {
+  constexpr int kV = 15, kD = 11;
+  const double dt = f.dt;
+  const Eigen::Matrix<double, kN, kV> w = dt * p.leftCols<kV>() + p.rightCols<kV>();
+  const Eigen::Matrix<double, kD, kN> bp = apply_velocity_rows<kN>(f, p);
+  const Eigen::Matrix<double, kN, kD> bp_t = bp.transpose();
+  const Eigen::Matrix<double, kD, kD> bpb = apply_velocity_rows<kD>(f, bp_t).transpose();
+  const Eigen::Matrix<double, kD, kV> bw = apply_velocity_rows<kV>(f, w);
+  const Eigen::Matrix<double, kV, kV> cw = dt * w.topRows<kV>() + w.bottomRows<kV>();
+  auto d = [](int r) { return r < kD ? r : r - 8; };
+  StateMat out;
+  for (int r = 0; r < kV; ++r) {
+    for (int c = 0; c < kV; ++c) out(r, c) = bpb(d(r), d(c));
+    out.block<1, kV>(r, kV) = bw.row(d(r));
+  }
+  out.block<kV, kV>(kV, 0) = out.block<kV, kV>(0, kV).transpose();
+  out.block<kV, kV>(kV, kV) = cw;
+  return out;
+}
+
 std::string EkfSettings::validate() const {
   if (!(time_step > 0.0) || !std::isfinite(time_step)) return "time_step must be > 0";
   if (update_every < 1) return "update_every must be >= 1";
@@ -106,9 +167,9 @@ Ekf::Ekf(const reduced::ReducedModel& model, EkfSettings settings)
     : model_(model), s_(std::move(settings)), x_(s_.initial_state), p_(s_.initial_covariance) {}
 
 bool Ekf::predict() {
-  StateMat a;
-  x_ = propagate(model_, x_, s_.time_step, &a);
-  p_ = propagate_covariance(a, p_, s_.time_step) + s_.process_noise;  // eq. 49
+  TimeUpdateFactors factors;
+  x_ = propagate(model_, x_, s_.time_step, nullptr, &factors);
+  p_ = propagate_covariance(factors, p_) + s_.process_noise;  // eq. 49
   time_ += s_.time_step;
   if (!x_.allFinite() || !p_.allFinite()) {
     char b[120];

@@ -12,6 +12,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -23,6 +25,23 @@ namespace ridesense::estimation {
 
 using StateMat = Eigen::Matrix<double, reduced::kStateSize, reduced::kStateSize>;
 
+/// The factors of the distinct rows of A (see propagate_covariance): z_dot rows
+/// I + dt (M^-1 D + C), D the sparse force Jacobian, C the inverse-mass rates in the dl columns;
+/// dl_dot rows J_c applied to the rows of z_dot- and dl-.
+struct TimeUpdateFactors {
+  double dt = 0;
+  reduced::Mat7 inverse_mass = reduced::Mat7::Zero();
+  std::vector<std::pair<int, int>> force_nonzeros;  ///< (row, column) of D's non-zeros
+  Eigen::Matrix<double, 7, reduced::kStateSize> force_jacobian;
+  Eigen::Matrix<double, 7, 4> inverse_mass_rate;
+  Eigen::Matrix<double, 4, reduced::kStateSize> strut_rate_jacobian;  ///< J_c at x-
+};
+
+/// A P A^T from the factors of A, with the same structure as below but the z_dot rows applied
+/// as I + dt (M^-1 (D X) + C X_dl): about half the work again. Equal to the dense product to
+/// round-off (ekf_test).
+StateMat propagate_covariance(const TimeUpdateFactors& factors, const StateMat& p);
+
 /// A P A^T for the A of propagate(), using its structure: the position rows are [dt I, I], the
 /// contact-rate rows copy the wheel rows of z_dot-, so only 11 rows of A are distinct. About a
 /// third of the work of the dense product (checked against it in ekf_test).
@@ -30,7 +49,8 @@ StateMat propagate_covariance(const StateMat& a, const StateMat& p, double dt);
 
 /// One forward-Euler time update x+ = f(x) (eqs. 54-57) and, if `jacobian`, A = df/dx.
 reduced::StateVec propagate(const reduced::ReducedModel& model, const reduced::StateVec& x,
-                            double dt, StateMat* jacobian = nullptr);
+                            double dt, StateMat* jacobian = nullptr,
+                            TimeUpdateFactors* factors = nullptr);
 
 struct EkfSettings {
   double time_step = 1e-3;   ///< [s]

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
@@ -51,15 +52,19 @@ MatrixXd unit_scaled_rows(const MatrixXd& h, const VectorXd& scale) {
   return out.topRows(kept);
 }
 
-/// The orthogonal staircase of the header on the normalised pair (fn, hs).
-ObservabilityAnalysis staircase(const MatrixXd& fn, const MatrixXd& hs, double tolerance) {
-  const Eigen::Index n = fn.rows();
+/// The orthogonal staircase of the header on the normalised pair (fn, hs). `Work` is the matrix
+/// type of the work arrays: fixed-capacity (no heap) for the estimator's 30 states.
+template <class Work>
+ObservabilityAnalysis staircase(const MatrixXd& fn_in, const MatrixXd& hs, double tolerance) {
+  const Eigen::Index n = fn_in.rows();
+  const Work fn_t = fn_in.transpose();
   ObservabilityAnalysis out;
-  MatrixXd basis(n, 0);  // V
-  MatrixXd block;        // N, the directions found last
+  Work basis(n, 0);  // V
+  Work block;        // N, the directions found last
   if (hs.rows() > 0) {
-    Eigen::JacobiSVD<MatrixXd> svd(hs.transpose(), Eigen::ComputeThinU);
-    const VectorXd& sv = svd.singularValues();
+    const Work ht = hs.transpose();
+    Eigen::JacobiSVD<Work> svd(ht, Eigen::ComputeThinU);
+    const auto& sv = svd.singularValues();
     const double largest = sv[0];
     int accepted = 0;
     for (Eigen::Index k = 0; k < sv.size(); ++k) {
@@ -76,15 +81,16 @@ ObservabilityAnalysis staircase(const MatrixXd& fn, const MatrixXd& hs, double t
     out.step_sizes.push_back(accepted);
   }
   while (block.cols() > 0 && basis.cols() < n) {
-    MatrixXd c = fn.transpose() * block;
+    Work c = fn_t * block;
     for (int pass = 0; pass < 2; ++pass) c -= basis * (basis.transpose() * c);
-    Eigen::JacobiSVD<MatrixXd> svd(c, Eigen::ComputeThinU);
-    const VectorXd& sv = svd.singularValues();
-    // At most n - rank new directions exist; the rest of the spectrum is rounding.
+    Eigen::JacobiSVD<Work> svd(c, Eigen::ComputeThinU);
+    const auto& sv = svd.singularValues();
+    // C lies in the complement of span(V), so at most n - rank singular values are real; any
+    // beyond that are rounding and are neither counted nor reported.
     const Eigen::Index room = n - basis.cols();
     int accepted = 0;
-    for (Eigen::Index k = 0; k < sv.size(); ++k) {
-      if (sv[k] > tolerance && accepted < room) {
+    for (Eigen::Index k = 0; k < sv.size() && k < room; ++k) {
+      if (sv[k] > tolerance) {
         out.pivots.push_back(sv[k]);
         ++accepted;
       } else {
@@ -96,14 +102,22 @@ ObservabilityAnalysis staircase(const MatrixXd& fn, const MatrixXd& hs, double t
     // again and re-orthonormalise, so that V stays orthonormal to working precision.
     block = svd.matrixU().leftCols(accepted);
     for (int pass = 0; pass < 2; ++pass) block -= basis * (basis.transpose() * block);
-    block = Eigen::HouseholderQR<MatrixXd>(block).householderQ() * MatrixXd::Identity(n, accepted);
-    MatrixXd grown(n, basis.cols() + accepted);
+    block = Eigen::HouseholderQR<Work>(block).householderQ() * Work::Identity(n, accepted);
+    Work grown(n, basis.cols() + accepted);
     grown << basis, block;
-    basis.swap(grown);
+    basis = grown;
     out.step_sizes.push_back(accepted);
   }
   out.rank = static_cast<int>(basis.cols());
   return out;
+}
+
+constexpr int kSmall = 32;  ///< up to this many states the work arrays live on the stack
+using SmallWork = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kSmall, kSmall>;
+
+ObservabilityAnalysis staircase(const MatrixXd& fn, const MatrixXd& hs, double tolerance) {
+  if (fn.rows() <= kSmall && hs.rows() <= kSmall) return staircase<SmallWork>(fn, hs, tolerance);
+  return staircase<MatrixXd>(fn, hs, tolerance);
 }
 
 MatrixXd generator_of(const MatrixXd& a, double dt) {
@@ -132,7 +146,11 @@ ScaledGenerator ScaledGenerator::from_discrete(const MatrixXd& a, double dt, con
 ScaledGenerator ScaledGenerator::from_generator(const MatrixXd& f, const VectorXd& scale) {
   check_sizes(f, MatrixXd(0, f.cols()), scale);
   MatrixXd fs = scale.cwiseInverse().asDiagonal() * f * scale.asDiagonal();
-  const double norm = Eigen::JacobiSVD<MatrixXd>(fs).singularValues()[0];
+  // ||F_s||_2 from the largest eigenvalue of F_s^T F_s (accurate to eps relative).
+  const double norm = std::sqrt(std::max(
+      0.0, Eigen::SelfAdjointEigenSolver<MatrixXd>(fs.transpose() * fs, Eigen::EigenvaluesOnly)
+               .eigenvalues()
+               .maxCoeff()));
   if (norm > 0.0) fs /= norm;
   return ScaledGenerator(std::move(fs), scale, norm);
 }

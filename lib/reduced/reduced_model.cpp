@@ -71,7 +71,9 @@ void ReducedModel::accelerations(const StateVec& x, ModelDerivatives* out, bool 
   }
   out->z_ddot = minv * q;  // eq. 12
   if (!jacobians) return;
-  out->z_ddot_jacobian = minv * dq;
+  out->z_ddot_jacobian = minv.lazyProduct(dq);
+  out->inverse_mass = minv;
+  out->force_jacobian = dq;
   // d M^-1 / d dl_i only touches row and column 3+i.
   for (int i = 0; i < 4; ++i) {
     const CornerModel& c = p_.corners[i];
@@ -85,6 +87,7 @@ void ReducedModel::accelerations(const StateVec& x, ModelDerivatives* out, bool 
     }
     dminv_q[w] += c.inverse_mass_wheel.derivative(d) * q[w];
     out->z_ddot_jacobian.col(S::kDl + i) += dminv_q;
+    out->inverse_mass_rate.col(i) = dminv_q;
   }
 }
 

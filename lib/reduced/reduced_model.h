@@ -62,6 +62,12 @@ struct ModelDerivatives {
   Vec4 dl_dot = Vec4::Zero();    ///< f_c(x) [m/s]
   Eigen::Matrix<double, 7, kStateSize> z_ddot_jacobian = Eigen::Matrix<double, 7, kStateSize>::Zero();
   Eigen::Matrix<double, 4, kStateSize> dl_dot_jacobian = Eigen::Matrix<double, 4, kStateSize>::Zero();
+  // Factors of z_ddot_jacobian = inverse_mass * force_jacobian + [inverse_mass_rate in the dl
+  // columns]: force_jacobian is very sparse (each corner touches only its own entries), which the
+  // estimator's covariance propagation exploits.
+  Mat7 inverse_mass = Mat7::Zero();  ///< M_r^-1 at the state
+  Eigen::Matrix<double, 7, kStateSize> force_jacobian = Eigen::Matrix<double, 7, kStateSize>::Zero();  ///< dQ/dx
+  Eigen::Matrix<double, 7, 4> inverse_mass_rate = Eigen::Matrix<double, 7, 4>::Zero();  ///< (dM^-1/d dl_i) Q
   Vec4 tyre_force = Vec4::Zero();    ///< F_z [N]
   Vec4 strut_force = Vec4::Zero();   ///< F_s [N]
   Vec4 motion_ratio = Vec4::Zero();  ///< MR_i at the state [-]

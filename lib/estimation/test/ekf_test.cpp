@@ -158,6 +158,12 @@ TEST_F(EkfModelTest, StructuredCovariancePropagationEqualsTheDenseProduct) {
   const StateMat p = b * b.transpose();
   const StateMat dense = a * p * a.transpose();
   EXPECT_LT((propagate_covariance(a, p, 1e-3) - dense).cwiseAbs().maxCoeff(), 1e-10 * dense.cwiseAbs().maxCoeff());
+  TimeUpdateFactors factors;
+  const StateVec next = propagate(*model_, moving_state(), 1e-3, nullptr, &factors);
+  EXPECT_EQ(next, propagate(*model_, moving_state(), 1e-3));
+  EXPECT_GT(factors.force_nonzeros.size(), 20u);
+  EXPECT_LT(factors.force_nonzeros.size(), 60u);  // the sparsity the fast path relies on
+  EXPECT_LT((propagate_covariance(factors, p) - dense).cwiseAbs().maxCoeff(), 1e-10 * dense.cwiseAbs().maxCoeff());
 }
 
 TEST_F(EkfModelTest, ALostPositiveDefinitenessStopsTheFilterWithADiagnostic) {

@@ -52,72 +52,119 @@ MatrixXd unit_scaled_rows(const MatrixXd& h, const VectorXd& scale) {
   return out.topRows(kept);
 }
 
-/// The orthogonal staircase of the header on the normalised pair (fn, hs). `Work` is the matrix
-/// type of the work arrays: fixed-capacity (no heap) for the estimator's 30 states.
+/// The orthogonal staircase of the header on the normalised pair, for several tolerances at
+/// once: all of them share the steps where they take the same decisions, and the staircase forks
+/// where they do not (the tolerances of one branch are contiguous, in descending order).
+/// `Work` is the matrix type of the work arrays: fixed-capacity (no heap) for the estimator.
 template <class Work>
-ObservabilityAnalysis staircase(const MatrixXd& fn_in, const MatrixXd& hs, double tolerance) {
-  const Eigen::Index n = fn_in.rows();
-  const Work fn_t = fn_in.transpose();
-  ObservabilityAnalysis out;
-  Work basis(n, 0);  // V
-  Work block;        // N, the directions found last
-  if (hs.rows() > 0) {
+class Staircase {
+ public:
+  Staircase(const MatrixXd& fn, const std::vector<double>& tolerances,
+            std::vector<ObservabilityAnalysis>* out)
+      : fn_t_(fn.transpose()), n_(fn.rows()), tol_(tolerances), out_(out) {}
+
+  /// Step 0 on H_s (unit rows), then the steps on F_s.
+  void run(const MatrixXd& hs) {
+    std::vector<int> all(tol_.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+    if (hs.rows() == 0) {
+      finish(all, 0);
+      return;
+    }
     const Work ht = hs.transpose();
     Eigen::JacobiSVD<Work> svd(ht, Eigen::ComputeThinU);
-    const auto& sv = svd.singularValues();
-    const double largest = sv[0];
-    int accepted = 0;
-    for (Eigen::Index k = 0; k < sv.size(); ++k) {
-      const double rel = sv[k] / largest;
-      if (rel > tolerance) {
-        out.pivots.push_back(rel);
-        ++accepted;
-      } else {
-        out.largest_rejected = std::max(out.largest_rejected, rel);
-      }
-    }
-    block = svd.matrixU().leftCols(accepted);
-    basis = block;
-    out.step_sizes.push_back(accepted);
+    const Eigen::VectorXd sv = svd.singularValues() / svd.singularValues()[0];
+    const Work none(n_, 0);
+    branch(all, sv, sv.size(), svd.matrixU(), none);
   }
-  while (block.cols() > 0 && basis.cols() < n) {
-    Work c = fn_t * block;
+
+ private:
+  /// Applies one step's singular values `sv` (descending, the first `usable` real) and left
+  /// singular vectors `u` to the tolerances `group`, whose directions so far are `basis`.
+  void branch(const std::vector<int>& group, const Eigen::VectorXd& sv, Eigen::Index usable,
+              const Work& u, const Work& basis) {
+    // Directions each tolerance accepts: the singular values above it (sv is sorted).
+    std::size_t first = 0;
+    while (first < group.size()) {
+      const double tol = tol_[group[first]];
+      Eigen::Index accepted = 0;
+      while (accepted < usable && sv[accepted] > tol) ++accepted;
+      std::vector<int> same;
+      for (std::size_t j = first; j < group.size(); ++j) {
+        Eigen::Index a = 0;
+        while (a < usable && sv[a] > tol_[group[j]]) ++a;
+        if (a != accepted) break;
+        same.push_back(group[j]);
+      }
+      first += same.size();
+      for (int i : same) {
+        ObservabilityAnalysis& r = (*out_)[i];
+        for (Eigen::Index k = 0; k < accepted; ++k) r.pivots.push_back(sv[k]);
+        if (accepted < usable) r.largest_rejected = std::max(r.largest_rejected, sv[accepted]);
+      }
+      if (accepted == 0) {
+        finish(same, basis.cols());
+        continue;
+      }
+      // U = C v / sigma carries C's rounding inside span(V) amplified by 1/sigma: project it out
+      // again and re-orthonormalise, so that V stays orthonormal to working precision.
+      Work block = u.leftCols(accepted);
+      for (int pass = 0; pass < 2; ++pass) block -= basis * (basis.transpose() * block);
+      block = Eigen::HouseholderQR<Work>(block).householderQ() * Work::Identity(n_, accepted);
+      Work grown(n_, basis.cols() + accepted);
+      grown << basis, block;
+      for (int i : same) (*out_)[i].step_sizes.push_back(static_cast<int>(accepted));
+      step(same, grown, block);
+    }
+  }
+
+  /// The next step from the directions `block` found last.
+  void step(const std::vector<int>& group, const Work& basis, const Work& block) {
+    if (basis.cols() >= n_) {
+      finish(group, basis.cols());
+      return;
+    }
+    Work c = fn_t_ * block;
     for (int pass = 0; pass < 2; ++pass) c -= basis * (basis.transpose() * c);
     Eigen::JacobiSVD<Work> svd(c, Eigen::ComputeThinU);
-    const auto& sv = svd.singularValues();
     // C lies in the complement of span(V), so at most n - rank singular values are real; any
     // beyond that are rounding and are neither counted nor reported.
-    const Eigen::Index room = n - basis.cols();
-    int accepted = 0;
-    for (Eigen::Index k = 0; k < sv.size() && k < room; ++k) {
-      if (sv[k] > tolerance) {
-        out.pivots.push_back(sv[k]);
-        ++accepted;
-      } else {
-        out.largest_rejected = std::max(out.largest_rejected, sv[k]);
-      }
-    }
-    if (accepted == 0) break;
-    // U = C v / sigma carries C's rounding inside span(V) amplified by 1/sigma: project it out
-    // again and re-orthonormalise, so that V stays orthonormal to working precision.
-    block = svd.matrixU().leftCols(accepted);
-    for (int pass = 0; pass < 2; ++pass) block -= basis * (basis.transpose() * block);
-    block = Eigen::HouseholderQR<Work>(block).householderQ() * Work::Identity(n, accepted);
-    Work grown(n, basis.cols() + accepted);
-    grown << basis, block;
-    basis = grown;
-    out.step_sizes.push_back(accepted);
+    const Eigen::Index usable = std::min<Eigen::Index>(svd.singularValues().size(), n_ - basis.cols());
+    branch(group, svd.singularValues(), usable, svd.matrixU(), basis);
   }
-  out.rank = static_cast<int>(basis.cols());
-  return out;
-}
+
+  void finish(const std::vector<int>& group, Eigen::Index rank) {
+    for (int i : group) (*out_)[i].rank = static_cast<int>(rank);
+  }
+
+  const Work fn_t_;
+  const Eigen::Index n_;
+  const std::vector<double>& tol_;
+  std::vector<ObservabilityAnalysis>* out_;
+};
 
 constexpr int kSmall = 32;  ///< up to this many states the work arrays live on the stack
 using SmallWork = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kSmall, kSmall>;
 
-ObservabilityAnalysis staircase(const MatrixXd& fn, const MatrixXd& hs, double tolerance) {
-  if (fn.rows() <= kSmall && hs.rows() <= kSmall) return staircase<SmallWork>(fn, hs, tolerance);
-  return staircase<MatrixXd>(fn, hs, tolerance);
+/// The staircase for each of `tolerances` (in their order).
+std::vector<ObservabilityAnalysis> staircase(const MatrixXd& fn, const MatrixXd& hs,
+                                             const std::vector<double>& tolerances) {
+  // Descending order, so that the tolerances of a branch stay contiguous.
+  std::vector<std::size_t> order(tolerances.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return tolerances[a] > tolerances[b]; });
+  std::vector<double> sorted(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = tolerances[order[i]];
+  std::vector<ObservabilityAnalysis> by_sorted(order.size());
+  if (fn.rows() <= kSmall && hs.rows() <= kSmall) {
+    Staircase<SmallWork>(fn, sorted, &by_sorted).run(hs);
+  } else {
+    Staircase<MatrixXd>(fn, sorted, &by_sorted).run(hs);
+  }
+  std::vector<ObservabilityAnalysis> out(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) out[order[i]] = std::move(by_sorted[i]);
+  return out;
 }
 
 MatrixXd generator_of(const MatrixXd& a, double dt) {
@@ -156,12 +203,17 @@ ScaledGenerator ScaledGenerator::from_generator(const MatrixXd& f, const VectorX
 }
 
 ObservabilityAnalysis ScaledGenerator::analyse(const MatrixXd& h, double tolerance) const {
-  check_tolerance(tolerance);
+  return analyse(h, std::vector<double>{tolerance}).front();
+}
+
+std::vector<ObservabilityAnalysis> ScaledGenerator::analyse(
+    const MatrixXd& h, const std::vector<double>& tolerances) const {
+  for (double t : tolerances) check_tolerance(t);
   if (h.cols() != normalised_.cols())
     throw std::invalid_argument("observability: H has " + std::to_string(h.cols()) +
                                 " columns for " + std::to_string(normalised_.cols()) + " states");
   if (!h.allFinite()) throw std::invalid_argument("observability: non-finite entry in H");
-  return staircase(normalised_, unit_scaled_rows(h, scale_), tolerance);
+  return staircase(normalised_, unit_scaled_rows(h, scale_), tolerances);
 }
 
 ObservabilityAnalysis analyse_observability_generator(const MatrixXd& f, const MatrixXd& h,

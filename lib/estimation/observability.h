@@ -17,11 +17,13 @@
 //   3. An orthogonal staircase (Kalman decomposition, Van Dooren 1981 / Paige 1981): with V an
 //      orthonormal basis of the directions found so far and N the block found last,
 //        C = (F_s / ||F_s||_2)^T N,  C <- (I - V V^T) C  (twice, for orthogonality),
-//      the left singular vectors of C with singular value > tolerance are the new block. Step 0
-//      uses H_s^T with the singular values relative to the largest. It stops when a step finds
-//      nothing new or V spans R^n. The rank is the number of columns of V. A direction is
-//      counted when its coupling is at least `tolerance` relative to ||F_s|| (or to ||H_s||
-//      at step 0), i.e. it survives every perturbation of F_s (and H_s) of that relative size.
+//      the left singular vectors of C with singular value > tolerance are the new block
+//      (re-orthogonalised against V). Step 0 uses H_s^T with the singular values relative to
+//      the largest. It stops when a step finds nothing new or V spans R^n; V then spans the
+//      row space of O. The rank is the number of columns of V. A direction is counted when its
+//      coupling is more than `tolerance` relative to ||F_s||_2 (or to ||H_s||_2 at step 0):
+//      zeroing a smaller coupling is a perturbation of F_s (H_s) of at most that relative size,
+//      so the rank is that of the nearest system the staircase can see (Paige 1981).
 //
 // The tolerance floor is set by the rounding of A itself: F = (A - I)/dt loses about
 // eps / (dt ||F||) relative, ~1e-15 here, so tolerances below ~1e-13 count noise.
@@ -38,9 +40,12 @@
 
 namespace ridesense::estimation {
 
-/// Default relative tolerance of the staircase (docs/observability.md: the ranks of the dataset
-/// do not change between 1e-6 and 1e-12 for any of the eight sets of Tables 8-9).
-inline constexpr double kObservabilityTolerance = 1e-8;
+/// Default relative tolerance of the staircase. At the reduced model's exact static equilibrium
+/// every one of the ten measurement sets has the same rank for all tolerances from 1e-8 to 1e-6
+/// (outside that band ranks change); 1e-7 is the middle of that plateau. It is also above the
+/// couplings of ~1e-8 that the reference simulator's slow drift (rates ~1e-9 m/s) creates before
+/// the obstacle, which at 1e-8 would make the rank at rest wander (docs/observability.md).
+inline constexpr double kObservabilityTolerance = 1e-7;
 
 /// Typical magnitudes of the 30 states (eq. 53) used as the scaling D: 0.1 m/s or rad/s for the
 /// rates (z_dot, dl_dot, zr_dot), 0.01 m or rad for the coordinates (z, dl, zr).
@@ -72,6 +77,10 @@ class ScaledGenerator {
 
   /// The staircase with H (m x n, in the original state units). 0 < tolerance < 1.
   ObservabilityAnalysis analyse(const Eigen::MatrixXd& h, double tolerance) const;
+  /// The same for several tolerances (results in their order), sharing every step on which
+  /// they decide alike: about the cost of one staircase when the ranks agree.
+  std::vector<ObservabilityAnalysis> analyse(const Eigen::MatrixXd& h,
+                                             const std::vector<double>& tolerances) const;
 
   int size() const { return static_cast<int>(normalised_.rows()); }
   double norm() const { return norm_; }  ///< ||F_s||_2 [1/s]

@@ -48,7 +48,9 @@ SampledRun sample_run(const std::string& path, double stride) {
     for (std::size_t i = 0; i < 4; ++i) airborne |= !(ref.tyre_force.at(k, i) > 0.0);
     run.states.push_back(truth[k]);
     run.time.push_back(t);
-    run.phase.push_back(flat || t < ref.scenario.obstacle_time ? RunPhase::kRest
+    // A sample at the obstacle time itself counts as moving (half a step of margin, so that
+    // the rounding of t cannot decide).
+    run.phase.push_back(flat || t < ref.scenario.obstacle_time - 0.5 * step ? RunPhase::kRest
                         : airborne                            ? RunPhase::kAirborne
                                                               : RunPhase::kContact);
   }
@@ -202,10 +204,11 @@ StateRanks state_observability_ranks(const reduced::ReducedModel& model,
     estimation::MeasVec h;
     estimation::MeasJac hj;
     estimation::measure(model, sets[s], gravity, x, &h, &hj);
-    for (double tol : tolerances) {
-      const estimation::ObservabilityAnalysis r = generator.analyse(hj, tol);
+    const std::vector<estimation::ObservabilityAnalysis> per_tolerance = generator.analyse(hj, tolerances);
+    for (std::size_t t = 0; t < tolerances.size(); ++t) {
+      const estimation::ObservabilityAnalysis& r = per_tolerance[t];
       out.rank[s].push_back(r.rank);
-      if (tol == reference_tolerance) {
+      if (tolerances[t] == reference_tolerance) {
         for (double p : r.pivots) out.smallest_pivot[s] = std::min(out.smallest_pivot[s], p);
         out.largest_rejected[s] = r.largest_rejected;
       }

@@ -13,7 +13,7 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-constexpr double kTol = 1e-8;   // the default relative tolerance
+constexpr double kTol = kObservabilityTolerance;  // the default relative tolerance, 1e-7
 constexpr double kDt = 1e-3;    // the estimator's time step [s]
 
 /// x' = [x2, x3, ..., xn, 0]: the chain of n integrators (nilpotent shift).

@@ -15,6 +15,7 @@
 #include "io/hdf5_file.h"
 #include "io/reduced_model_file.h"
 #include "io/reference_file.h"
+#include "io/text_file.h"
 #include "pipeline/generate.h"
 #include "pipeline/openloop.h"
 #include "reduced/fit.h"
@@ -26,24 +27,14 @@ constexpr int kExitFailed = 1;
 constexpr int kExitBadInput = 2;
 
 void write_samples_csv(const std::string& path, const reduced::FitResult& fit) {
-  std::filesystem::create_directories(std::filesystem::path(path).parent_path().empty()
-                                          ? std::filesystem::path(".")
-                                          : std::filesystem::path(path).parent_path());
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error(path + ": cannot write");
-    out << "corner,travel_m,strut_length_m,quantity,multibody,polynomial\n";
-    char line[256];
-    for (const auto& s : fit.samples) {
-      std::snprintf(line, sizeof line, "%s,%.17g,%.17g,%s,%.17g,%.17g\n",
-                    vehicle::kCornerNames[s.corner], s.travel, s.strut_length, s.quantity.c_str(),
-                    s.multibody, s.polynomial);
-      out << line;
-    }
-    if (!out.flush()) throw std::runtime_error(path + ": write failed");
+  std::string csv = "corner,travel_m,strut_length_m,quantity,multibody,polynomial\n";
+  char line[256];
+  for (const auto& s : fit.samples) {
+    std::snprintf(line, sizeof line, "%s,%.17g,%.17g,%s,%.17g,%.17g\n", vehicle::kCornerNames[s.corner],
+                  s.travel, s.strut_length, s.quantity.c_str(), s.multibody, s.polynomial);
+    csv += line;
   }
-  std::filesystem::rename(tmp, path);
+  io::write_file_atomically(path, csv, "fit samples CSV");
 }
 
 }  // namespace
@@ -145,7 +136,9 @@ int main(int argc, char** argv) {
     if (*ol) {
       const io::ReducedModelFile file = io::read_reduced_model_file(model_path);
       const io::LoadedVehicle vehicle = io::load_vehicle(vehicle_path);
-      io::check_model_matches_vehicle(file, vehicle, allow_mismatch);
+      if (!io::check_model_matches_vehicle(file, vehicle, allow_mismatch))
+        std::cerr << "fitmodel: warning: " << model_path << " was fitted to another vehicle config than "
+                  << vehicle_path << " (--allow-vehicle-mismatch)\n";
       ol_options.write_trajectories = !no_trajectories;
       const reduced::ReducedModel model(file.parameters);
       const auto t0 = std::chrono::steady_clock::now();

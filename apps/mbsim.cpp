@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -18,6 +19,7 @@
 #include "io/config_loader.h"
 #include "io/hdf5_file.h"
 #include "io/reference_file.h"
+#include "io/text_file.h"
 #include "multibody/static_equilibrium.h"
 #include "multibody/suspension_kinematics.h"
 #include "pipeline/generate.h"
@@ -161,14 +163,9 @@ int main(int argc, char** argv) {
       if (csv_path.empty()) {
         pipeline::write_kinematics_csv(std::cout, sweep);
       } else {
-        const std::string tmp = csv_path + ".tmp";
-        {
-          std::ofstream out(tmp);
-          if (!out) throw std::runtime_error(csv_path + ": cannot write");
-          pipeline::write_kinematics_csv(out, sweep);
-          if (!out) throw std::runtime_error(csv_path + ": write failed");
-        }
-        std::filesystem::rename(tmp, csv_path);
+        std::ostringstream csv;
+        pipeline::write_kinematics_csv(csv, sweep);
+        io::write_file_atomically(csv_path, csv.str(), "kinematics CSV");
       }
       return 0;
     }

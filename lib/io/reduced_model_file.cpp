@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "io/text_file.h"
 #include "io/yaml_reader.h"
 
 namespace ridesense::io {
@@ -43,45 +44,13 @@ constexpr double kSymmetryRelTol = 1e-9;
 constexpr int kMinConstraintSamples = Constraint::kTerms;
 static_assert(Constraint::kTerms == 15, "f* is a full quadratic in 4 variables");
 
-/// Shortest text that reads back as the same double. A point is added to an exponent-only
-/// mantissa ("1e-05" -> "1.0e-05") because YAML 1.1 readers (PyYAML) take "1e-05" for a string.
-std::string number(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  std::string text(buffer, result.ptr);
-  const std::size_t exponent = text.find('e');
-  if (exponent != std::string::npos && text.find('.') == std::string::npos) {
-    text.insert(exponent, ".0");
-  }
-  return text;
-}
-
-/// A YAML double-quoted scalar (so that paths with ':', '#', spaces or leading digits stay
-/// strings for every YAML reader).
-std::string quoted(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (byte < 0x20 || byte == 0x7f) {
-      char escaped[8];
-      std::snprintf(escaped, sizeof escaped, "\\x%02x", byte);
-      out += escaped;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
 
 template <typename Values>
 std::string flow_list(const Values& values) {
   std::string out = "[";
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (i > 0) out += ", ";
-    out += number(values[i]);
+    out += yaml_number(values[i]);
   }
   return out + "]";
 }
@@ -97,7 +66,7 @@ std::string flow_list(const Vec7& v) {
 }
 
 std::string residual_pair(double rms, double max_abs) {
-  return "{rms: " + number(rms) + ", max_abs: " + number(max_abs) + "}";
+  return "{rms: " + yaml_number(rms) + ", max_abs: " + yaml_number(max_abs) + "}";
 }
 
 bool is_config_hash(const std::string& text) {
@@ -195,7 +164,7 @@ void check_inverse_mass(const Mat7& m, const std::string& file, const std::strin
                                      std::sqrt(std::abs(m(i, i) * m(j, j)))});
       if (std::abs(m(i, j) - m(j, i)) > kSymmetryRelTol * scale) {
         entry_where(i, j).fail("not symmetric",
-                               number(m(i, j)) + " here, " + number(m(j, i)) + " at [" +
+                               yaml_number(m(i, j)) + " here, " + yaml_number(m(j, i)) + " at [" +
                                    std::to_string(j) + "][" + std::to_string(i) + "]",
                                "a symmetric matrix (relative tolerance 1e-9)");
       }
@@ -209,7 +178,7 @@ void check_inverse_mass(const Mat7& m, const std::string& file, const std::strin
     if (!(pivot > 0.0) || !std::isfinite(pivot)) {
       entry_where(j, j).fail("not positive definite",
                              "Cholesky pivot " + std::to_string(j) + " (" + kRideCoordinates[j] +
-                                 ") = " + number(pivot),
+                                 ") = " + yaml_number(pivot),
                              "a positive definite matrix (the inverse of a mass matrix)");
     }
     l(j, j) = std::sqrt(pivot);
@@ -238,8 +207,8 @@ FitProvenance read_provenance(const MapReader& doc) {
   p.travel_min = sweep.require_double("min_m");
   p.travel_max = sweep.require_double("max_m");
   if (!(p.travel_max > p.travel_min)) {
-    sweep.fail("max_m", "must be > min_m", number(p.travel_max) + " (min_m " +
-                                               number(p.travel_min) + ")",
+    sweep.fail("max_m", "must be > min_m", yaml_number(p.travel_max) + " (min_m " +
+                                               yaml_number(p.travel_min) + ")",
                "max_m > min_m [m]");
   }
   p.travel_points = sweep.require_int("points");
@@ -331,33 +300,6 @@ int vehicle_hash_line(const std::string& text, const std::string& file) {
 // ---------------------------------------------------------------------------------------------
 // Writing
 
-[[noreturn]] void fail_write(const std::string& path, const std::string& problem) {
-  throw std::runtime_error("cannot write the reduced model file " + path + ": " + problem);
-}
-
-/// Writes `text` to `temp_path`, flushed to disk. Removes the temporary file on failure.
-void write_temp_file(const std::string& path, const std::string& temp_path,
-                     const std::string& text) {
-  std::FILE* file = std::fopen(temp_path.c_str(), "wb");
-  if (file == nullptr) {
-    fail_write(path, "cannot create " + temp_path + ": " + std::strerror(errno));
-  }
-  std::string problem;
-  if (std::fwrite(text.data(), 1, text.size(), file) != text.size()) {
-    problem = std::string("write failed: ") + std::strerror(errno);
-  } else if (std::fflush(file) != 0) {
-    problem = std::string("flush failed: ") + std::strerror(errno);
-  } else if (::fsync(fileno(file)) != 0) {
-    problem = std::string("fsync failed: ") + std::strerror(errno);
-  }
-  if (std::fclose(file) != 0 && problem.empty()) {
-    problem = std::string("close failed: ") + std::strerror(errno);
-  }
-  if (!problem.empty()) {
-    std::remove(temp_path.c_str());
-    fail_write(path, temp_path + ": " + problem);
-  }
-}
 
 }  // namespace
 
@@ -380,16 +322,16 @@ std::string reduced_model_text(const ReducedModelParameters& p, const FitProvena
   t += std::string("format: ") + kReducedModelFormat + "\n";
   t += "version: " + std::to_string(kReducedModelVersion) + "\n";
   t += "provenance:\n";
-  t += "  vehicle_path: " + quoted(f.vehicle_path) + "\n";
-  t += "  vehicle_hash: " + quoted(f.vehicle_hash) + "\n";
-  t += "  tool_version: " + quoted(f.tool_version) + "\n";
+  t += "  vehicle_path: " + yaml_quoted(f.vehicle_path) + "\n";
+  t += "  vehicle_hash: " + yaml_quoted(f.vehicle_hash) + "\n";
+  t += "  tool_version: " + yaml_quoted(f.tool_version) + "\n";
   t += "  # isolated corner sweeps: wheel travel z_i - z_i,static [m], chassis held\n";
-  t += "  travel_sweep: {min_m: " + number(f.travel_min) + ", max_m: " + number(f.travel_max) +
+  t += "  travel_sweep: {min_m: " + yaml_number(f.travel_min) + ", max_m: " + yaml_number(f.travel_max) +
        ", points: " + std::to_string(f.travel_points) + "}\n";
   t += "  # f* sampling: half-widths around static equilibrium, sample count, random seed\n";
-  t += "  constraint_domain: {heave_m: " + number(f.constraint_heave) +
-       ", roll_rad: " + number(f.constraint_roll) + ", pitch_rad: " + number(f.constraint_pitch) +
-       ", wheel_m: " + number(f.constraint_wheel) +
+  t += "  constraint_domain: {heave_m: " + yaml_number(f.constraint_heave) +
+       ", roll_rad: " + yaml_number(f.constraint_roll) + ", pitch_rad: " + yaml_number(f.constraint_pitch) +
+       ", wheel_m: " + yaml_number(f.constraint_wheel) +
        ", samples: " + std::to_string(f.constraint_samples) +
        ", seed: " + std::to_string(f.constraint_seed) + "}\n";
   t += "# Q_g (eq. 15) [N, N m, N m, N, N, N, N]\n";
@@ -408,10 +350,10 @@ std::string reduced_model_text(const ReducedModelParameters& p, const FitProvena
     const CornerModel& c = p.corners[i];
     const FitProvenance::CornerResiduals& r = f.residuals[i];
     t += std::string("  ") + kCornerNames[i] + ":\n";
-    t += "    strut_length_static_m: " + number(c.strut_length_static) + "\n";
-    t += "    wheel_height_static_m: " + number(c.wheel_height_static) + "\n";
-    t += "    roll_lever_m: " + number(c.roll_lever) + "  # a_i (eq. 27)\n";
-    t += "    pitch_lever_m: " + number(c.pitch_lever) + "  # b_i (eq. 28)\n";
+    t += "    strut_length_static_m: " + yaml_number(c.strut_length_static) + "\n";
+    t += "    wheel_height_static_m: " + yaml_number(c.wheel_height_static) + "\n";
+    t += "    roll_lever_m: " + yaml_number(c.roll_lever) + "  # a_i (eq. 27)\n";
+    t += "    pitch_lever_m: " + yaml_number(c.pitch_lever) + "  # b_i (eq. 28)\n";
     t += "    motion_ratio: " + flow_list(c.motion_ratio) + "  # MR_i = d dl_i / d z_CG [-]\n";
     t += "    # M_r^-1(k, z_i) for k = z_CG [1/kg], phi, theta [1/(kg m)] (eqs. 37-42)\n";
     t += "    inverse_mass_chassis:\n";
@@ -421,15 +363,15 @@ std::string reduced_model_text(const ReducedModelParameters& p, const FitProvena
     }
     t += "    inverse_mass_wheel: " + flow_list(c.inverse_mass_wheel) +
          "  # M_r^-1(z_i, z_i) [1/kg]\n";
-    t += "    spring: {stiffness_npm: " + number(c.spring_stiffness) +
-         ", damping_nspm: " + number(c.spring_damping) +
-         ", natural_length_m: " + number(c.spring_natural_length) + "}\n";
-    t += "    tyre: {stiffness_npm: " + number(c.tyre_stiffness) +
-         ", damping_nspm: " + number(c.tyre_damping) +
-         ", unloaded_radius_m: " + number(c.tyre_unloaded_radius) + "}\n";
+    t += "    spring: {stiffness_npm: " + yaml_number(c.spring_stiffness) +
+         ", damping_nspm: " + yaml_number(c.spring_damping) +
+         ", natural_length_m: " + yaml_number(c.spring_natural_length) + "}\n";
+    t += "    tyre: {stiffness_npm: " + yaml_number(c.tyre_stiffness) +
+         ", damping_nspm: " + yaml_number(c.tyre_damping) +
+         ", unloaded_radius_m: " + yaml_number(c.tyre_unloaded_radius) + "}\n";
     t += "    constraint:  # f*_i [m] (eq. 61)\n";
     t += "      coefficients: " + flow_list(c.constraint.c) + "\n";
-    t += "      residual_variance_m2: " + number(c.constraint_residual_variance) + "\n";
+    t += "      residual_variance_m2: " + yaml_number(c.constraint_residual_variance) + "\n";
     t += "    # fit residuals (surrogate - multibody), in the unit of each fitted quantity\n";
     t += "    residuals:\n";
     t += "      motion_ratio: " + residual_pair(r.motion_ratio_rms, r.motion_ratio_max) + "\n";
@@ -487,7 +429,6 @@ ReducedModelFile read_reduced_model_file(const std::string& path) {
 
 void write_reduced_model_file(const std::string& path, const ReducedModelParameters& parameters,
                               const FitProvenance& provenance) {
-  if (path.empty()) fail_write("\"\"", "empty path");
   const std::string text = reduced_model_text(parameters, provenance);
 
   // The reader's checks are the writer's: a model that could not be read back is not written.
@@ -503,20 +444,7 @@ void write_reduced_model_file(const std::string& path, const ReducedModelParamet
     throw std::logic_error("reduced model file " + path + ": the text does not read back exactly");
   }
 
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) fail_write(path, "it is a folder");
-  const fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty()) {
-    fs::create_directories(parent, ec);
-    if (ec) fail_write(path, "cannot create folder " + parent.string() + ": " + ec.message());
-  }
-  const std::string temp_path = path + ".tmp";
-  write_temp_file(path, temp_path, text);
-  if (std::rename(temp_path.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(temp_path.c_str());
-    fail_write(path, "cannot rename " + temp_path + " to it: " + reason);
-  }
+  write_file_atomically(path, text, "reduced model file");
 }
 
 bool check_model_matches_vehicle(const ReducedModelFile& model, const LoadedVehicle& vehicle,

@@ -20,6 +20,7 @@
 
 #include "estimation/measurement.h"
 #include "io/config_loader.h"
+#include "io/text_file.h"
 #include "io/yaml_reader.h"
 #include "reduced/ride_state.h"
 
@@ -54,38 +55,6 @@ std::vector<std::string> known_measurement_rows() {
 // ---------------------------------------------------------------------------------------------
 // Text of numbers and strings (the same conventions as reduced_model_file.cpp)
 
-/// Shortest text that reads back as the same double. A point is added to an exponent-only
-/// mantissa ("1e-05" -> "1.0e-05") because YAML 1.1 readers (PyYAML) take "1e-05" for a string.
-std::string number(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  std::string text(buffer, result.ptr);
-  const std::size_t exponent = text.find('e');
-  if (exponent != std::string::npos && text.find('.') == std::string::npos) {
-    text.insert(exponent, ".0");
-  }
-  return text;
-}
-
-/// A YAML double-quoted scalar (so that ids and sources with ':', '#', spaces or leading digits
-/// stay strings for every YAML reader).
-std::string quoted(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (byte < 0x20 || byte == 0x7f) {
-      char escaped[8];
-      std::snprintf(escaped, sizeof escaped, "\\x%02x", byte);
-      out += escaped;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
 
 bool is_config_hash(const std::string& text) {
   if (text.size() != 16) return false;
@@ -291,7 +260,7 @@ void check_process_noise(const StateMat& q, const MapReader& block, const std::s
                                      std::sqrt(std::abs(q(i, i) * q(j, j)))});
       if (std::abs(q(i, j) - q(j, i)) > kSymmetryRelTol * scale) {
         entry_where(i, j).fail("not symmetric",
-                               number(q(i, j)) + " here, " + number(q(j, i)) + " at [" +
+                               yaml_number(q(i, j)) + " here, " + yaml_number(q(j, i)) + " at [" +
                                    std::to_string(j) + "][" + std::to_string(i) + "]",
                                "a symmetric matrix (relative tolerance 1e-9)");
       }
@@ -300,12 +269,12 @@ void check_process_noise(const StateMat& q, const MapReader& block, const std::s
   const double largest = q.cwiseAbs().maxCoeff();
   const double tolerance = kSemiDefiniteRelTol * largest;
   const std::string expected =
-      "a positive semi-definite matrix (eigenvalues >= -1e-12 max|Q_ij| = " + number(-tolerance) +
+      "a positive semi-definite matrix (eigenvalues >= -1e-12 max|Q_ij| = " + yaml_number(-tolerance) +
       "), a covariance";
   for (int i = 0; i < kStateSize; ++i) {
     if (q(i, i) < -tolerance) {
       entry_where(i, i).fail("negative variance on the diagonal",
-                             number(q(i, i)) + " (" + names[i] + ")", expected);
+                             yaml_number(q(i, i)) + " (" + names[i] + ")", expected);
     }
   }
   const StateMat symmetric = 0.5 * (q + q.transpose());
@@ -318,7 +287,7 @@ void check_process_noise(const StateMat& q, const MapReader& block, const std::s
     Eigen::Index dominant = 0;
     eigen.eigenvectors().col(0).cwiseAbs().maxCoeff(&dominant);
     block.fail("matrix", "not positive semi-definite",
-               "smallest eigenvalue " + number(smallest) + ", eigenvector mostly " +
+               "smallest eigenvalue " + yaml_number(smallest) + ", eigenvector mostly " +
                    names[dominant],
                expected);
   }
@@ -390,57 +359,30 @@ int top_level_key_line(const std::string& text, const std::string& file, const s
 // ---------------------------------------------------------------------------------------------
 // Writing
 
-[[noreturn]] void fail_write(const std::string& path, const std::string& problem) {
-  throw std::runtime_error("cannot write the tuning file " + path + ": " + problem);
-}
-
-/// Writes `text` to `temp_path`, flushed to disk. Removes the temporary file on failure.
-void write_temp_file(const std::string& path, const std::string& temp_path,
-                     const std::string& text) {
-  std::FILE* file = std::fopen(temp_path.c_str(), "wb");
-  if (file == nullptr) {
-    fail_write(path, "cannot create " + temp_path + ": " + std::strerror(errno));
-  }
-  std::string problem;
-  if (std::fwrite(text.data(), 1, text.size(), file) != text.size()) {
-    problem = std::string("write failed: ") + std::strerror(errno);
-  } else if (std::fflush(file) != 0) {
-    problem = std::string("flush failed: ") + std::strerror(errno);
-  } else if (::fsync(fileno(file)) != 0) {
-    problem = std::string("fsync failed: ") + std::strerror(errno);
-  }
-  if (std::fclose(file) != 0 && problem.empty()) {
-    problem = std::string("close failed: ") + std::strerror(errno);
-  }
-  if (!problem.empty()) {
-    std::remove(temp_path.c_str());
-    fail_write(path, temp_path + ": " + problem);
-  }
-}
 
 std::string estimator_text(const EstimatorTuning& e) {
   const auto& names = reduced::state_names();
   std::string t;
-  t += "  - name: " + quoted(e.name) + "\n";
+  t += "  - name: " + yaml_quoted(e.name) + "\n";
   t += "    # R diagonal, one variance per measurement row [(m/s^2)^2, (rad/s)^2, m^2], with how\n";
   t += "    # it was obtained\n";
   t += "    measurement_noise:\n";
   for (std::size_t i = 0; i < e.measurement_rows.size(); ++i) {
-    t += "      - {row: " + e.measurement_rows[i] + ", variance: " + number(e.noise_variance[i]) +
-         ", source: " + quoted(e.noise_source[i]) + "}\n";
+    t += "      - {row: " + e.measurement_rows[i] + ", variance: " + yaml_number(e.noise_variance[i]) +
+         ", source: " + yaml_quoted(e.noise_source[i]) + "}\n";
   }
   t += "    # sigma^2(zr_dot) [m^2/s^2]: eq. 64, after the 1-D log-scale search, and every\n";
   t += "    # [sigma^2, objective] tried (objective: mean loaded-radius and contact-height\n";
   t += "    # RMSE [m] over the calibration runs)\n";
   t += "    contact_rate_variance:\n";
-  t += "      eq64: " + number(e.contact_rate_variance_eq64) + "\n";
-  t += "      tuned: " + number(e.contact_rate_variance) + "\n";
+  t += "      eq64: " + yaml_number(e.contact_rate_variance_eq64) + "\n";
+  t += "      tuned: " + yaml_number(e.contact_rate_variance) + "\n";
   if (e.search.empty()) {
     t += "      search: []\n";
   } else {
     t += "      search:\n";
     for (const auto& [variance, objective] : e.search) {
-      t += "        - [" + number(variance) + ", " + number(objective) + "]\n";
+      t += "        - [" + yaml_number(variance) + ", " + yaml_number(objective) + "]\n";
     }
   }
   t += "    # Q (eq. 63), contact-rate block set to the tuned sigma^2; rows and columns in the\n";
@@ -454,7 +396,7 @@ std::string estimator_text(const EstimatorTuning& e) {
     t += "        - [";
     for (int j = 0; j < kStateSize; ++j) {
       if (j > 0) t += ", ";
-      t += number(e.process_noise(i, j));
+      t += yaml_number(e.process_noise(i, j));
     }
     t += std::string("]  # ") + names[i] + "\n";
   }
@@ -489,23 +431,23 @@ std::string tuning_text(const TuningParameters& p) {
   t += "# z_FR, z_RL, z_RR]. Numbers are the shortest text that reads back as the same double.\n";
   t += std::string("format: ") + kTuningFormat + "\n";
   t += "version: " + std::to_string(kTuningVersion) + "\n";
-  t += "vehicle_hash: " + quoted(p.vehicle_hash) + "\n";
-  t += "model_hash: " + quoted(p.model_hash) + "\n";
+  t += "vehicle_hash: " + yaml_quoted(p.vehicle_hash) + "\n";
+  t += "model_hash: " + yaml_quoted(p.model_hash) + "\n";
   t += "# scenario ids of the reference runs used for Q and for the sigma^2(zr_dot) search\n";
   t += "calibration_runs: [";
   for (std::size_t i = 0; i < p.calibration_runs.size(); ++i) {
-    t += (i > 0 ? ", " : "") + quoted(p.calibration_runs[i]);
+    t += (i > 0 ? ", " : "") + yaml_quoted(p.calibration_runs[i]);
   }
   t += "]\n";
   t += "# N of eq. 63: consecutive truth-state pairs over the calibration runs\n";
   t += "process_noise_pairs: " + std::to_string(p.process_noise_pairs) + "\n";
   t += "# R entries of the dummy measurements z_CG = static and z_r,i = 0, from the config [m^2]\n";
-  t += "dummies: {zcg_variance_m2: " + number(p.zcg_dummy_variance) +
-       ", zr_variance_m2: " + number(p.zr_dummy_variance) + "}\n";
+  t += "dummies: {zcg_variance_m2: " + yaml_number(p.zcg_dummy_variance) +
+       ", zr_variance_m2: " + yaml_number(p.zr_dummy_variance) + "}\n";
   t += "# diagonal of P0: position_variance for z, dl, zr [m^2, rad^2], rate_variance for the\n";
   t += "# rates [(m/s)^2, (rad/s)^2]\n";
-  t += "initial_covariance: {position_variance: " + number(p.initial_variance_position) +
-       ", rate_variance: " + number(p.initial_variance_rate) + "}\n";
+  t += "initial_covariance: {position_variance: " + yaml_number(p.initial_variance_position) +
+       ", rate_variance: " + yaml_number(p.initial_variance_rate) + "}\n";
   if (p.estimators.empty()) {
     t += "estimators: []\n";
   } else {
@@ -557,7 +499,6 @@ TuningFile read_tuning_file(const std::string& path) {
 }
 
 void write_tuning_file(const std::string& path, const TuningParameters& parameters) {
-  if (path.empty()) fail_write("\"\"", "empty path");
   const std::string text = tuning_text(parameters);
 
   // The reader's checks are the writer's: a tuning that could not be read back is not written.
@@ -573,20 +514,7 @@ void write_tuning_file(const std::string& path, const TuningParameters& paramete
     throw std::logic_error("tuning file " + path + ": the text does not read back exactly");
   }
 
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) fail_write(path, "it is a folder");
-  const fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty()) {
-    fs::create_directories(parent, ec);
-    if (ec) fail_write(path, "cannot create folder " + parent.string() + ": " + ec.message());
-  }
-  const std::string temp_path = path + ".tmp";
-  write_temp_file(path, temp_path, text);
-  if (std::rename(temp_path.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(temp_path.c_str());
-    fail_write(path, "cannot rename " + temp_path + " to it: " + reason);
-  }
+  write_file_atomically(path, text, "tuning file");
 }
 
 void check_tuning_matches_model(const TuningFile& tuning, const std::string& model_hash,
@@ -608,7 +536,7 @@ const EstimatorTuning& find_estimator(const TuningFile& tuning, const std::strin
     available.push_back(e.name);
   }
   throw ConfigError(tuning.path, top_level_key_line(tuning.text, tuning.path, "estimators"),
-                    "estimators", "no tuning for this estimator", quoted(name),
+                    "estimators", "no tuning for this estimator", yaml_quoted(name),
                     "one of the estimators tuned in the file: " +
                         (available.empty() ? std::string("(none)") : join(available)) +
                         " (re-run tuneq for the others)");

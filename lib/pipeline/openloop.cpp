@@ -13,6 +13,7 @@
 #include "io/hdf5_file.h"
 #include "io/paper_tables.h"
 #include "io/reference_file.h"
+#include "io/text_file.h"
 #include "reduced/open_loop.h"
 
 namespace ridesense::pipeline {
@@ -27,16 +28,6 @@ std::vector<double> column(const io::Table& t, std::size_t c) {
   return v;
 }
 
-void write_text_file(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error(path + ": cannot write");
-    out << text;
-    if (!out.flush()) throw std::runtime_error(path + ": write failed");
-  }
-  fs::rename(tmp, path);
-}
 
 void write_trajectory(const std::string& path, const std::string& id,
                       const reduced::OpenLoopTrajectory& traj) {
@@ -195,7 +186,7 @@ void write_table6(const Table6& table, const std::string& paper_tables_path,
                   const std::string& output_dir) {
   fs::create_directories(output_dir);
   const fs::path dir(output_dir);
-  write_text_file((dir / "table6.md").string(), format_table6(table, paper_tables_path));
+  io::write_file_atomically((dir / "table6.md").string(), format_table6(table, paper_tables_path));
   std::string csv = "signal,metric,mean,std,max,runs\n";
   std::string json = "{\n  \"table6_reduced_vs_reference\": {\n";
   for (int s = 0; s < 5; ++s) {
@@ -211,8 +202,8 @@ void write_table6(const Table6& table, const std::string& paper_tables_path,
     json += s < 4 ? "},\n" : "}\n";
   }
   json += "  },\n  \"runs\": " + std::to_string(table.runs.size()) + "\n}\n";
-  write_text_file((dir / "table6.csv").string(), csv);
-  write_text_file((dir / "table6.json").string(), json);
+  io::write_file_atomically((dir / "table6.csv").string(), csv);
+  io::write_file_atomically((dir / "table6.json").string(), json);
   std::string runs = "scenario";
   for (const char* s : kTable6Signals) runs += std::string(",rmse_") + s;
   for (const char* s : kTable6Signals) runs += std::string(",max_abs_") + s;
@@ -223,7 +214,7 @@ void write_table6(const Table6& table, const std::string& paper_tables_path,
     for (double v : r.max_abs) runs += "," + full(v);
     runs += "\n";
   }
-  write_text_file((dir / "runs.csv").string(), runs);
+  io::write_file_atomically((dir / "runs.csv").string(), runs);
 }
 
 }  // namespace ridesense::pipeline

@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
     options.write_files = !no_files;
     options.show_progress = !quiet && isatty(STDERR_FILENO);
     const pipeline::EkfRunSummary summary =
-        pipeline::run_estimators(model, tuning.parameters, 9.81, options, &std::cerr);
+        pipeline::run_estimators(model, tuning.parameters, options, &std::cerr);
     std::cout << pipeline::format_tables_10_11(summary, paper);
     double filter_time = 0, simulated = 0;
     for (const auto& r : summary.runs) {

@@ -68,8 +68,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--gravity", options.gravity, "gravity [m/s^2]")->capture_default_str();
   app.add_flag("--cross-check", options.cross_check,
-               "also the stacked-SVD rank and the naive raw-O rank (MATLAB rank threshold); ~3x slower");
-  app.add_option("-j,--jobs", options.jobs, "threads")->capture_default_str()->check(CLI::PositiveNumber);
+               "also the stacked-SVD rank and the naive raw-O rank (MATLAB rank threshold); several times slower");
+  app.add_option("-j,--jobs", options.jobs, "threads")->capture_default_str()->check(CLI::Range(1, 256));
 
   if (const int status = apps::parse_command_line(app, "observability", argc, argv); status >= 0)
     return status;

@@ -65,7 +65,11 @@ int main(int argc, char** argv) {
       }
     }
     if (runs.empty()) throw std::invalid_argument("--calibration-every/--calibration-offset select no run");
-    double gravity = 9.81;  // the reference vehicle's, recorded in every reference file's config
+    const double gravity = runs.front().gravity;  // of the vehicle config stored with the runs
+    for (const auto& r : runs)
+      if (r.gravity != gravity)
+        throw std::invalid_argument(r.path + ": simulated with g = " + std::to_string(r.gravity) +
+                                    " m/s^2, the other calibration runs with " + std::to_string(gravity));
     estimation::TuningParameters tuning =
         pipeline::tune_estimators(model, runs, sensors.parameters, gravity, options, &std::cerr);
     tuning.vehicle_hash = model_file.provenance.vehicle_hash;

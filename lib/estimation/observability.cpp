@@ -68,7 +68,7 @@ class Staircase {
     std::vector<int> all(tol_.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
     if (hs.rows() == 0) {
-      finish(all, 0);
+      finish(all, Work(n_, 0));
       return;
     }
     const Work ht = hs.transpose();
@@ -103,7 +103,7 @@ class Staircase {
         if (accepted < usable) r.largest_rejected = std::max(r.largest_rejected, sv[accepted]);
       }
       if (accepted == 0) {
-        finish(same, basis.cols());
+        finish(same, basis);
         continue;
       }
       // U = C v / sigma carries C's rounding inside span(V) amplified by 1/sigma: project it out
@@ -121,7 +121,7 @@ class Staircase {
   /// The next step from the directions `block` found last.
   void step(const std::vector<int>& group, const Work& basis, const Work& block) {
     if (basis.cols() >= n_) {
-      finish(group, basis.cols());
+      finish(group, basis);
       return;
     }
     Work c = fn_t_ * block;
@@ -133,8 +133,11 @@ class Staircase {
     branch(group, svd.singularValues(), usable, svd.matrixU(), basis);
   }
 
-  void finish(const std::vector<int>& group, Eigen::Index rank) {
-    for (int i : group) (*out_)[i].rank = static_cast<int>(rank);
+  void finish(const std::vector<int>& group, const Work& basis) {
+    for (int i : group) {
+      (*out_)[i].rank = static_cast<int>(basis.cols());
+      (*out_)[i].basis = basis;
+    }
   }
 
   const Work fn_t_;

@@ -3,9 +3,10 @@
 //
 // The paper's matrix is O = [H; H A; ...; H A^(n-1)] (eq. 60, n = 30) with A the exact Jacobian
 // of the 1 ms forward-Euler time update and H that of the measurement function. Raw powers of
-// A = I + dt F make the block rows of O nearly identical (they differ by O(dt)), so a plain SVD
-// of the stacked O with a default threshold does not measure observability. What is computed
-// instead, with the same rank in exact arithmetic:
+// A = I + dt F make the block rows of O nearly identical (in the 22 integrated states they
+// differ by O(dt); only the 8 replaced rates, dl_dot and zr_dot of eqs. 55 and 57, give F entries
+// of order 1/dt), so a plain SVD of the stacked O with a default threshold does not measure
+// observability. What is computed instead, with the same rank in exact arithmetic:
 //
 //   1. State scaling: D = diag(scale) of typical magnitudes of the states (physical_state_scale),
 //      F_s = D^-1 F D, H_s = H D; every row of H_s is then normalised to unit length
@@ -62,6 +63,9 @@ struct ObservabilityAnalysis {
   /// Largest relative magnitude that fell below the tolerance (0 if none): the distance of the
   /// decision from the threshold on the rejected side.
   double largest_rejected = 0;
+  /// Orthonormal basis (n x rank) of the observable subspace in scaled coordinates
+  /// x_s = D^-1 x; its orthogonal complement holds the unobservable directions.
+  Eigen::MatrixXd basis;
 };
 
 /// The scaled, normalised generator F_s / ||F_s||_2 of one linearisation, prepared once and

@@ -231,6 +231,8 @@ ReferenceFile read_reference_file(const std::string& path) {
   f.scenario.obstacle_time = r.double_attribute("/", "obstacle_time_s");
   f.scenario.duration = r.double_attribute("/", "duration_s");
   f.wheelbase = r.double_attribute("/", "wheelbase_m");
+  f.gravity = load_vehicle_from_string(r.read_text("/config/vehicle_yaml"), path + ":/config/vehicle_yaml")
+                  .parameters.gravity;
   const std::string shape = r.string_attribute("/", "shape");
   const std::string side = r.string_attribute("/", "side");
   bool shape_ok = false, side_ok = false;

@@ -61,6 +61,7 @@ struct ReferenceFile {
   std::uint64_t seed = 0;
   vehicle::Scenario scenario;  ///< the run's fields, from the root attributes
   double wheelbase = 0;        ///< [m] used for the rear axle's road delay
+  double gravity = 0;          ///< [m/s^2] of the vehicle config the run was simulated with
   Table truth_time, z, z_dot, z_ddot, strut_length, strut_rate, strut_force, contact_height,
       contact_rate, loaded_radius, tyre_force, planar, wheel_spin, chassis_acceleration,
       constraint_residual, energy;

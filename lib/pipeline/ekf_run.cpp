@@ -52,7 +52,7 @@ std::vector<std::string> expand_inputs(const std::vector<std::string>& paths) {
 }
 
 EkfRunSummary run_estimators(const reduced::ReducedModel& model,
-                             const estimation::TuningParameters& tuning, double gravity,
+                             const estimation::TuningParameters& tuning,
                              const EkfRunOptions& options, std::ostream* progress) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<const estimation::EstimatorTuning*> estimators;
@@ -80,8 +80,9 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
           run.id = ref.scenario_id;
           run.estimator = estimators[e]->name;
           run.symmetric = ref.scenario.symmetric();
+          // The measurement model's g is the one the run was simulated with.
           const estimation::EkfSettings settings =
-              ekf_settings(model, tuning, *estimators[e], gravity, options.noise);
+              ekf_settings(model, tuning, *estimators[e], ref.gravity, options.noise);
           const auto ys = measurement_vectors(settings.measurements, ref, model, options.noise);
           const auto t1 = std::chrono::steady_clock::now();
           const estimation::FilterOutput out =

@@ -39,8 +39,9 @@ struct EkfRunSummary {
 /// Reference files given as files or folders (folders: every *.h5, sorted).
 std::vector<std::string> expand_inputs(const std::vector<std::string>& paths);
 
+/// The gravity of each run is read from the vehicle config stored in its reference file.
 EkfRunSummary run_estimators(const reduced::ReducedModel& model,
-                             const estimation::TuningParameters& tuning, double gravity,
+                             const estimation::TuningParameters& tuning,
                              const EkfRunOptions& options, std::ostream* progress = nullptr);
 
 /// Mean / std / max of each error per estimator and group, ours beside Tables 10-11.

@@ -200,6 +200,7 @@ StateRanks state_observability_ranks(const reduced::ReducedModel& model,
   out.rank.resize(sets.size());
   out.smallest_pivot.assign(sets.size(), 1.0);
   out.largest_rejected.assign(sets.size(), 0.0);
+  out.close_call.assign(sets.size(), false);
   for (std::size_t s = 0; s < sets.size(); ++s) {
     estimation::MeasVec h;
     estimation::MeasJac hj;
@@ -211,6 +212,8 @@ StateRanks state_observability_ranks(const reduced::ReducedModel& model,
       if (tolerances[t] == reference_tolerance) {
         for (double p : r.pivots) out.smallest_pivot[s] = std::min(out.smallest_pivot[s], p);
         out.largest_rejected[s] = r.largest_rejected;
+        out.close_call[s] = out.smallest_pivot[s] < kMarginFactor * reference_tolerance ||
+                            out.largest_rejected[s] > reference_tolerance / kMarginFactor;
       }
     }
     if (cross_check) {
@@ -325,6 +328,7 @@ ObservabilityReport run_observability_analysis(const reduced::ReducedModel& mode
       }
       so.smallest_pivot = std::min(so.smallest_pivot, sr.smallest_pivot[s]);
       so.largest_rejected = std::max(so.largest_rejected, sr.largest_rejected[s]);
+      if (sr.close_call[s]) ++so.close_calls;
       if (options.cross_check) {
         so.stacked.add(sr.stacked[s]);
         so.naive.add(sr.naive[s]);
@@ -348,16 +352,21 @@ std::string format_observability_report(const ObservabilityReport& report,
                     (o.dataset_scale ? "dataset spread" : "physical") + "\n\n";
   out += "| set | paper | ours | at rest | moving, in contact | wheel airborne | static eq. |";
   if (o.cross_check) out += " naive raw O | stacked scaled O |";
-  out += " smallest pivot | largest rejected |\n|---|---|---|---|---|---|---|";
+  out += " smallest pivot | largest rejected | close calls |\n|---|---|---|---|---|---|---|";
   if (o.cross_check) out += "---|---|";
-  out += "---|---|\n";
+  out += "---|---|---|\n";
   for (const SetObservability& s : report.sets) {
     out += "| " + s.set + " | " + paper_text(paper, s) + " | " + s.all.text() + " | " +
            s.rest.text() + " | " + s.contact.text() + " | " + s.airborne.text() + " | " +
            std::to_string(s.static_rank) + " |";
     if (o.cross_check) out += " " + s.naive.text() + " | " + s.stacked.text() + " |";
-    out += " " + sci(s.smallest_pivot) + " | " + sci(s.largest_rejected) + " |\n";
+    char percent[32];
+    std::snprintf(percent, sizeof percent, "%.1f %%",
+                  100.0 * static_cast<double>(s.close_calls) / std::max(1L, s.all.count));
+    out += " " + sci(s.smallest_pivot) + " | " + sci(s.largest_rejected) + " | " + percent + " |\n";
   }
+  out += "\n(close calls: states with a staircase decision within a factor " +
+         tol_text(kMarginFactor) + " of the tolerance)\n";
   out += "\nSensitivity to the tolerance: all states (at rest; static equilibrium)\n\n| set | paper |";
   for (double t : report.tolerances)
     out += " " + tol_text(t) + (t == o.tolerance ? " (default)" : "") + " |";
@@ -387,7 +396,8 @@ void write_observability_report(const ObservabilityReport& report, const io::Pap
   for (double t : report.tolerances)
     csv += ",tol_" + tol_text(t) + "_min,tol_" + tol_text(t) + "_max,tol_" + tol_text(t) +
            "_rest_min,tol_" + tol_text(t) + "_rest_max,tol_" + tol_text(t) + "_static";
-  csv += ",naive_min,naive_max,stacked_min,stacked_max,smallest_pivot,largest_rejected,samples\n";
+  csv += ",naive_min,naive_max,stacked_min,stacked_max,smallest_pivot,largest_rejected,close_calls,"
+         "samples\n";
   auto range_csv = [](const RankRange& r) {
     return r.count ? std::to_string(r.min) + "," + std::to_string(r.max) : std::string(",");
   };
@@ -399,7 +409,8 @@ void write_observability_report(const ObservabilityReport& report, const io::Pap
       csv += "," + range_csv(s.by_tolerance[t]) + "," + range_csv(s.rest_by_tolerance[t]) + "," +
              std::to_string(s.static_by_tolerance[t]);
     csv += "," + range_csv(s.naive) + "," + range_csv(s.stacked) + "," + full(s.smallest_pivot) +
-           "," + full(s.largest_rejected) + "," + std::to_string(s.all.count) + "\n";
+           "," + full(s.largest_rejected) + "," + std::to_string(s.close_calls) + "," +
+           std::to_string(s.all.count) + "\n";
   }
   write_text_file((dir / "ranks.csv").string(), csv);
 
@@ -447,7 +458,8 @@ void write_observability_report(const ObservabilityReport& report, const io::Pap
               std::to_string(s.static_by_tolerance[t]) + "}";
     json += "},\n     \"naive\": " + range_json(s.naive) + ", \"stacked\": " + range_json(s.stacked) +
             ",\n     \"smallest_pivot\": " + full(s.smallest_pivot) +
-            ", \"largest_rejected\": " + full(s.largest_rejected) + "}";
+            ", \"largest_rejected\": " + full(s.largest_rejected) +
+            ", \"close_calls\": " + std::to_string(s.close_calls) + "}";
   }
   json += "\n  ]\n}\n";
   write_text_file((dir / "ranks.json").string(), json);

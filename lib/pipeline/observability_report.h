@@ -29,7 +29,7 @@ struct ObservabilityOptions {
   /// Scale D by the dataset's spread (std of each state over the sampled states, floored at 1e-3
   /// of the physical scale) instead of estimation::physical_state_scale().
   bool dataset_scale = false;
-  /// Also the stacked-SVD rank and the naive raw-O rank at `tolerance` (about 3x the run time).
+  /// Also the stacked-SVD rank and the naive raw-O rank at `tolerance` (several times the run time).
   bool cross_check = false;
   int jobs = 1;
   std::string validate() const;  ///< empty if valid, else a one-line reason naming the option
@@ -53,11 +53,17 @@ std::vector<estimation::MeasurementSet> observability_report_sets();
 /// the eight sets of Tables 8-9; "" for any other set.
 std::string paper_rank_key(const std::string& set_name);
 
+/// Factor around the tolerance within which a staircase decision counts as a close call.
+inline constexpr double kMarginFactor = 10.0;
+
 /// Ranks of one state for each set at each tolerance.
 struct StateRanks {
   std::vector<std::vector<int>> rank;  ///< [set][tolerance]
   std::vector<double> smallest_pivot;  ///< [set], of the staircase at `reference_tolerance`
   std::vector<double> largest_rejected;  ///< [set], idem
+  /// [set]: a counted pivot below kMarginFactor x the reference tolerance or a rejected one
+  /// above it / kMarginFactor, i.e. the rank hangs on a decision close to the threshold.
+  std::vector<bool> close_call;
   std::vector<int> stacked, naive;     ///< [set] (empty unless cross_check)
 };
 
@@ -90,6 +96,7 @@ struct SetObservability {
   RankRange stacked, naive;             ///< cross-checks at the default tolerance (or empty)
   double smallest_pivot = 1;            ///< smallest counted staircase pivot over all states
   double largest_rejected = 0;          ///< largest rejected one over all states
+  long close_calls = 0;                 ///< states whose rank hangs on a close call (StateRanks)
 };
 
 struct RunObservability {

@@ -177,6 +177,44 @@ TEST(ObservabilityTest, PivotsAndStepsDescribeTheStaircase) {
   EXPECT_EQ(stacked_observability_rank(euler(f, kDt), h, kDt, VectorXd::Ones(15), kTol), 10);
 }
 
+TEST(ObservabilityTest, SeveralTolerancesAtOnceEqualOneAtATime) {
+  std::mt19937_64 engine(5);
+  for (int trial = 0; trial < 4; ++trial) {
+    MatrixXd f, h;
+    hidden_kalman_form(8 + trial, 3, 2, &engine, &f, &h);
+    f(0, 1) += 1e-7;  // a weak extra link, so that the tolerances disagree somewhere
+    const VectorXd scale = VectorXd::Ones(f.rows());
+    const ScaledGenerator g = ScaledGenerator::from_generator(f, scale);
+    const std::vector<double> tolerances = {1e-8, 1e-6, 1e-10, 1e-7};  // any order
+    const std::vector<ObservabilityAnalysis> together = g.analyse(h, tolerances);
+    ASSERT_EQ(together.size(), tolerances.size());
+    for (std::size_t t = 0; t < tolerances.size(); ++t) {
+      const ObservabilityAnalysis alone = g.analyse(h, tolerances[t]);
+      EXPECT_EQ(together[t].rank, alone.rank);
+      EXPECT_EQ(together[t].step_sizes, alone.step_sizes);
+      EXPECT_EQ(together[t].pivots, alone.pivots);
+    }
+  }
+}
+
+TEST(ObservabilityTest, BasisIsOrthonormalAndHoldsTheMeasuredDirections) {
+  std::mt19937_64 engine(9);
+  MatrixXd f, h;
+  hidden_kalman_form(9, 4, 2, &engine, &f, &h);
+  VectorXd scale(13);
+  for (int k = 0; k < 13; ++k) scale[k] = std::pow(10.0, (k % 5) - 2.0);
+  const ObservabilityAnalysis r = analyse_observability_generator(f, h, scale, kTol);
+  ASSERT_EQ(r.basis.rows(), 13);
+  ASSERT_EQ(r.basis.cols(), r.rank);
+  EXPECT_LT((r.basis.transpose() * r.basis - MatrixXd::Identity(r.rank, r.rank)).norm(), 1e-12);
+  // Rows of H_s = H D and of H_s F_s lie in the observable subspace (scaled coordinates).
+  const MatrixXd hs = h * scale.asDiagonal();
+  const MatrixXd hfs = hs * (scale.cwiseInverse().asDiagonal() * f * scale.asDiagonal());
+  const MatrixXd p = MatrixXd::Identity(13, 13) - r.basis * r.basis.transpose();
+  EXPECT_LT((hs * p).norm(), 1e-10 * hs.norm());
+  EXPECT_LT((hfs * p).norm(), 1e-10 * hfs.norm());
+}
+
 TEST(ObservabilityTest, AWeakCouplingCountsOnlyAboveTheTolerance) {
   // x1' = x2, x2' = eps x3: x3 reaches the measurement of x1 only through eps. With
   // ||F|| ~ 1, the staircase pivot of x3 is ~eps.

@@ -155,9 +155,16 @@ std::string EkfSettings::validate() const {
   if ((process_noise - process_noise.transpose()).cwiseAbs().maxCoeff() >
       1e-9 * std::max(1e-300, process_noise.cwiseAbs().maxCoeff()))
     return "process noise not symmetric";
-  const Eigen::SelfAdjointEigenSolver<StateMat> q_eigen(process_noise, Eigen::EigenvaluesOnly);
-  if (q_eigen.eigenvalues().minCoeff() < -1e-12 * std::max(1e-300, process_noise.cwiseAbs().maxCoeff()))
-    return "process noise not positive semi-definite";
+  // Positive semi-definite, checked on the correlation-scaled matrix D^-1/2 Q D^-1/2: Q's
+  // diagonal spans many decades (1e-14 m^2 for z_CG to 0.1 m^2/s^2 for zr_dot), so a tolerance
+  // relative to max|Q| would let an indefinite small block through.
+  const reduced::StateVec d = process_noise.diagonal();
+  if ((d.array() < 0.0).any()) return "process noise has a negative variance";
+  reduced::StateVec scale;
+  for (int k = 0; k < kN; ++k) scale[k] = d[k] > 0.0 ? 1.0 / std::sqrt(d[k]) : 1.0;
+  const StateMat correlation = scale.asDiagonal() * process_noise * scale.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<StateMat> q_eigen(correlation, Eigen::EigenvaluesOnly);
+  if (q_eigen.eigenvalues().minCoeff() < -1e-9) return "process noise not positive semi-definite";
   Eigen::LLT<StateMat> p0(initial_covariance);
   if (p0.info() != Eigen::Success) return "initial covariance not positive definite";
   return {};

@@ -98,6 +98,8 @@ estimation::EkfSettings ekf_settings(const reduced::ReducedModel& model,
   s.initial_covariance = estimation::StateMat::Zero();
   for (int k = 0; k < reduced::kStateSize; ++k)
     s.initial_covariance(k, k) = k < StateIndex::kZ ? tuning.initial_variance_rate : tuning.initial_variance_position;
+  if (const std::string reason = s.validate(); !reason.empty())
+    throw std::invalid_argument("tuning of '" + estimator.name + "': " + reason);
   return s;
 }
 

@@ -194,3 +194,25 @@ TEST_F(EkfModelTest, ALostPositiveDefinitenessStopsTheFilterWithADiagnostic) {
 
 }  // namespace
 }  // namespace ridesense::estimation
+
+namespace ridesense::estimation {
+namespace {
+
+TEST(EkfSettings, AnIndefiniteBlockOfTinyVariancesIsRefused) {
+  // Two tiny variances with a correlation above 1 (indefinite), beside a large one: invisible
+  // to a tolerance relative to max|Q|, caught on the correlation-scaled matrix.
+  EkfSettings s;
+  s.measurements = make_measurement_set("imu");
+  s.noise_variance = MeasVec::Constant(s.measurements.size(), 1.0);
+  s.process_noise = StateMat::Zero();
+  s.process_noise(0, 0) = 0.1;
+  s.process_noise(15, 15) = 1e-14;
+  s.process_noise(16, 16) = 1e-14;
+  s.process_noise(15, 16) = s.process_noise(16, 15) = 2e-14;
+  EXPECT_NE(s.validate().find("positive semi-definite"), std::string::npos) << s.validate();
+  s.process_noise(15, 16) = s.process_noise(16, 15) = 0.5e-14;  // correlation 0.5: fine
+  EXPECT_EQ(s.validate(), "");
+}
+
+}  // namespace
+}  // namespace ridesense::estimation

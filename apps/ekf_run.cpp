@@ -32,7 +32,8 @@ int main(int argc, char** argv) {
   options.output_dir = "results";
   options.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::string estimator = "both";
-  bool allow_mismatch = false, quiet = false, no_files = false;
+  bool allow_mismatch = false, quiet = false, no_files = false, force = false;
+  double contact_rate_variance = 0, zr_variance = 0, zcg_variance = 0;
   double noise_scale = 1.0;
   app.add_option("inputs", inputs, "reference files or folders")->capture_default_str();
   app.add_option("--model", model_path, "reduced model")->capture_default_str();
@@ -46,7 +47,18 @@ int main(int argc, char** argv) {
   app.add_option("--paper", paper, "the paper's numbers")->capture_default_str();
   app.add_option("-j,--jobs", options.jobs, "files in parallel")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_flag("--allow-model-mismatch", allow_mismatch, "use a tuning made for another model file");
+  auto* crv = app.add_option("--contact-rate-variance", contact_rate_variance,
+                             "override sigma^2(zr_dot) of the tuning, the Q entries of the contact-point "
+                             "rates [m^2/s^2] (tuning sweep, Figs. 16-17)");
+  auto* zrv = app.add_option("--zr-variance", zr_variance,
+                             "override the R entries of the contact-height dummies [m^2] (Fig. 18)");
+  auto* zcv = app.add_option("--zcg-variance", zcg_variance, "override the R entry of the z_CG dummy [m^2]");
   app.add_flag("--no-files", no_files, "do not write estimate files (errors only)");
+  app.add_flag("--states-only", options.states_only,
+               "estimate files with the states only, without diag P and innovations (half the size; sweeps)");
+  app.add_flag("--force", force,
+               "filter every run again (default: an existing complete estimate file with the same "
+               "reference, model, tuning, overrides and noise scales is reused)");
   app.add_flag("-q,--quiet", quiet, "no progress line");
   if (const int status = apps::parse_command_line(app, "ekf-run", argc, argv); status >= 0) return status;
   try {
@@ -65,18 +77,20 @@ int main(int argc, char** argv) {
     options.model_hash = model_file.hash;
     options.tuning_hash = tuning.hash;
     options.write_files = !no_files;
+    options.skip_existing = !force;
+    if (*crv) options.overrides.contact_rate_variance = contact_rate_variance;
+    if (*zrv) options.overrides.zr_dummy_variance = zr_variance;
+    if (*zcv) options.overrides.zcg_dummy_variance = zcg_variance;
+    if (const std::string reason = options.overrides.validate(); !reason.empty())
+      throw std::invalid_argument("tuning override: " + reason + " (--contact-rate-variance, --zr-variance, --zcg-variance)");
     options.show_progress = !quiet && isatty(STDERR_FILENO);
     const pipeline::EkfRunSummary summary =
         pipeline::run_estimators(model, tuning.parameters, options, &std::cerr);
     std::cout << pipeline::format_tables_10_11(summary, paper);
-    double filter_time = 0, simulated = 0;
-    for (const auto& r : summary.runs) {
-      filter_time += r.wall_time;
-      if (r.ok) simulated += 5.0;
-    }
-    std::printf("ekf-run: %zu estimator runs (%d failed) in %.2f s wall; filter %.1fx faster than real time per core\n",
-                summary.runs.size(), summary.failed(), summary.wall_time,
-                filter_time > 0 ? simulated / filter_time : 0.0);
+    std::printf("ekf-run: %zu estimator runs (%d failed, %d reused from existing files) in %.2f s wall; "
+                "filter %.1fx faster than real time per core\n",
+                summary.runs.size(), summary.failed(), summary.skipped(), summary.wall_time,
+                summary.real_time_factor());
     for (const auto& r : summary.runs)
       if (!r.ok) std::printf("FAILED %s %s: %s\n", r.estimator.c_str(), r.id.c_str(), r.error.c_str());
     return summary.failed() == 0 ? 0 : 1;

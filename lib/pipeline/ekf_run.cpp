@@ -6,10 +6,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
 #include "evaluation/metrics.h"
+#include "io/hdf5_file.h"
 #include "io/paper_tables.h"
 
 namespace ridesense::pipeline {
@@ -23,12 +25,36 @@ std::string fmt(double v) {
   return b;
 }
 
+bool same_provenance(const EstimateProvenance& a, const EstimateProvenance& b) {
+  return a.scenario_id == b.scenario_id && a.estimator == b.estimator &&
+         a.reference_fingerprint == b.reference_fingerprint && !a.reference_fingerprint.empty() &&
+         a.model_hash == b.model_hash && a.tuning_hash == b.tuning_hash &&
+         a.tuning_overrides == b.tuning_overrides && a.noise.imu == b.noise.imu &&
+         a.noise.deflection == b.noise.deflection;
+}
+
 }  // namespace
 
 int EkfRunSummary::failed() const {
   int n = 0;
   for (const auto& r : runs) n += !r.ok;
   return n;
+}
+
+int EkfRunSummary::skipped() const {
+  int n = 0;
+  for (const auto& r : runs) n += r.skipped;
+  return n;
+}
+
+double EkfRunSummary::real_time_factor() const {
+  double wall = 0, simulated = 0;
+  for (const auto& r : runs)
+    if (r.ok && !r.skipped) {
+      wall += r.wall_time;
+      simulated += r.duration;
+    }
+  return wall > 0 ? simulated / wall : 0.0;
 }
 
 std::vector<std::string> expand_inputs(const std::vector<std::string>& paths) {
@@ -55,10 +81,12 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
                              const estimation::TuningParameters& tuning,
                              const EkfRunOptions& options, std::ostream* progress) {
   const auto t0 = std::chrono::steady_clock::now();
+  const estimation::TuningParameters tuned = apply_tuning_overrides(tuning, options.overrides);
+  const std::string overrides = options.overrides.describe();
   std::vector<const estimation::EstimatorTuning*> estimators;
   for (const auto& name : options.estimators) {
     const estimation::EstimatorTuning* found = nullptr;
-    for (const auto& e : tuning.estimators)
+    for (const auto& e : tuned.estimators)
       if (e.name == name) found = &e;
     if (!found) throw std::invalid_argument("--estimator: '" + name + "' is not in the tuning file");
     estimators.push_back(found);
@@ -80,24 +108,45 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
           run.id = ref.scenario_id;
           run.estimator = estimators[e]->name;
           run.symmetric = ref.scenario.symmetric();
+          EstimateProvenance provenance;
+          provenance.scenario_id = ref.scenario_id;
+          provenance.estimator = run.estimator;
+          provenance.reference_file = path;
+          provenance.reference_fingerprint = fingerprint;
+          provenance.model_hash = options.model_hash;
+          provenance.tuning_hash = options.tuning_hash;
+          provenance.tuning_overrides = overrides;
+          provenance.noise = options.noise;
+          if (options.write_files)
+            run.path = (fs::path(options.output_dir) / run.estimator / (ref.scenario_id + ".h5")).string();
+          if (options.write_files && options.skip_existing && fs::exists(run.path)) {
+            std::optional<EstimateFile> existing;
+            try {
+              existing = read_estimate_file(run.path);
+            } catch (const io::Hdf5Error&) {
+              // incomplete or foreign: run again and replace it
+            }
+            if (existing && same_provenance(existing->provenance, provenance)) {
+              run.errors = run_errors(existing->state, truth);
+              run.ok = run.skipped = true;
+              continue;
+            }
+          }
           // The measurement model's g is the one the run was simulated with.
           const estimation::EkfSettings settings =
-              ekf_settings(model, tuning, *estimators[e], ref.gravity, options.noise);
+              ekf_settings(model, tuned, *estimators[e], ref.gravity, options.noise);
           const auto ys = measurement_vectors(settings.measurements, ref, model, options.noise);
           const auto t1 = std::chrono::steady_clock::now();
           const estimation::FilterOutput out =
               estimation::run_filter(model, settings, ys, static_cast<long>(truth.size()) - 1);
           run.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+          run.duration = out.time.empty() ? 0.0 : out.time.back() - out.time.front();
           if (!out.ok) {
             run.error = out.error;
             continue;
           }
           run.errors = run_errors(out, truth);
-          if (options.write_files) {
-            run.path = (fs::path(options.output_dir) / run.estimator / (ref.scenario_id + ".h5")).string();
-            write_estimate_file(run.path, out, settings.measurements, run.estimator, path, fingerprint,
-                                options.model_hash, options.tuning_hash, options.noise);
-          }
+          if (options.write_files) write_estimate_file(run.path, out, settings.measurements, provenance, options.states_only);
           run.ok = true;
         }
       } catch (const std::exception& ex) {

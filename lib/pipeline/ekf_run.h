@@ -15,8 +15,14 @@ struct EkfRunOptions {
   std::string output_dir;              ///< results/<estimator>/<scenario>.h5
   std::vector<std::string> estimators; ///< "imu", "imu+deflection"
   MeasurementNoiseScale noise;
+  TuningOverrides overrides;           ///< tuning-sensitivity sweep (applied to every estimator)
   int jobs = 1;
   bool write_files = true;
+  bool states_only = false;            ///< estimate files without variance and innovations
+  /// Reuse an existing complete estimate file whose provenance (reference fingerprint, model and
+  /// tuning hashes, overrides, noise scales) equals this run's: its errors are read back instead
+  /// of re-running the filter. A rerun after a crash only does what is missing.
+  bool skip_existing = true;
   bool show_progress = false;
   std::string model_hash, tuning_hash;
 };
@@ -25,21 +31,27 @@ struct EstimatorRun {
   std::string id, estimator, path;
   bool symmetric = true;
   bool ok = false;
+  bool skipped = false;  ///< an existing estimate file was reused (skip_existing)
   std::string error;
   RunErrors errors;
-  double wall_time = 0;  ///< [s] of the filter alone
+  double wall_time = 0;  ///< [s] of the filter alone (0 when skipped)
+  double duration = 0;   ///< [s] of simulated time filtered (0 when skipped)
 };
 
 struct EkfRunSummary {
   std::vector<EstimatorRun> runs;
   double wall_time = 0;
   int failed() const;
+  int skipped() const;
+  /// Simulated seconds filtered / filter wall seconds over the runs actually filtered (0 if none).
+  double real_time_factor() const;
 };
 
 /// Reference files given as files or folders (folders: every *.h5, sorted).
 std::vector<std::string> expand_inputs(const std::vector<std::string>& paths);
 
-/// The gravity of each run is read from the vehicle config stored in its reference file.
+/// The gravity of each run is read from the vehicle config stored in its reference file. The
+/// overrides of options are applied to `tuning` first.
 EkfRunSummary run_estimators(const reduced::ReducedModel& model,
                              const estimation::TuningParameters& tuning,
                              const EkfRunOptions& options, std::ostream* progress = nullptr);

@@ -1,6 +1,7 @@
 #include "pipeline/estimation.h"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "evaluation/metrics.h"
@@ -11,6 +12,12 @@ namespace {
 
 using estimation::Component;
 using reduced::StateIndex;
+
+std::string format_double(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
 
 }  // namespace
 
@@ -104,7 +111,11 @@ estimation::EkfSettings ekf_settings(const reduced::ReducedModel& model,
 }
 
 RunErrors run_errors(const estimation::FilterOutput& out, const estimation::TruthRun& truth) {
-  const std::size_t n = std::min(out.state.size(), truth.size());
+  return run_errors(out.state, truth);
+}
+
+RunErrors run_errors(const std::vector<reduced::StateVec>& estimate, const estimation::TruthRun& truth) {
+  const std::size_t n = std::min(estimate.size(), truth.size());
   if (n == 0) throw std::invalid_argument("run_errors: no samples");
   auto series = [&](const std::vector<reduced::StateVec>& xs, int index) {
     std::vector<double> v(n);
@@ -118,17 +129,17 @@ RunErrors run_errors(const estimation::FilterOutput& out, const estimation::Trut
     return v;
   };
   RunErrors e;
-  e.pitch = evaluation::rmse(series(out.state, StateIndex::kZ + StateIndex::kPitch),
+  e.pitch = evaluation::rmse(series(estimate, StateIndex::kZ + StateIndex::kPitch),
                              series(truth, StateIndex::kZ + StateIndex::kPitch));
-  e.roll = evaluation::rmse(series(out.state, StateIndex::kZ + StateIndex::kRoll),
+  e.roll = evaluation::rmse(series(estimate, StateIndex::kZ + StateIndex::kRoll),
                             series(truth, StateIndex::kZ + StateIndex::kRoll));
   evaluation::CornerSignals dl_e, dl_t, zr_e, zr_t, rl_e, rl_t;
   for (int i = 0; i < 4; ++i) {
-    dl_e[i] = series(out.state, StateIndex::kDl + i);
+    dl_e[i] = series(estimate, StateIndex::kDl + i);
     dl_t[i] = series(truth, StateIndex::kDl + i);
-    zr_e[i] = series(out.state, StateIndex::kZr + i);
+    zr_e[i] = series(estimate, StateIndex::kZr + i);
     zr_t[i] = series(truth, StateIndex::kZr + i);
-    rl_e[i] = radius(out.state, i);
+    rl_e[i] = radius(estimate, i);
     rl_t[i] = radius(truth, i);
   }
   e.suspension_deflection = evaluation::mean_corner_rmse(dl_e, dl_t);
@@ -137,37 +148,100 @@ RunErrors run_errors(const estimation::FilterOutput& out, const estimation::Trut
   return e;
 }
 
+bool TuningOverrides::empty() const {
+  return !contact_rate_variance && !zr_dummy_variance && !zcg_dummy_variance;
+}
+
+std::string TuningOverrides::validate() const {
+  const std::pair<const char*, const std::optional<double>*> entries[] = {
+      {"contact_rate_variance", &contact_rate_variance},
+      {"zr_dummy_variance", &zr_dummy_variance},
+      {"zcg_dummy_variance", &zcg_dummy_variance}};
+  for (const auto& [name, value] : entries)
+    if (*value && !(std::isfinite(**value) && **value > 0.0))
+      return std::string(name) + " must be finite and > 0, got " + format_double(**value);
+  return "";
+}
+
+std::string TuningOverrides::describe() const {
+  std::string out;
+  auto add = [&](const char* name, const std::optional<double>& v) {
+    if (!v) return;
+    if (!out.empty()) out += ' ';
+    out += std::string(name) + "=" + format_double(*v);
+  };
+  add("contact_rate_variance", contact_rate_variance);
+  add("zr_dummy_variance", zr_dummy_variance);
+  add("zcg_dummy_variance", zcg_dummy_variance);
+  return out;
+}
+
+estimation::TuningParameters apply_tuning_overrides(estimation::TuningParameters tuning,
+                                                    const TuningOverrides& overrides) {
+  if (const std::string reason = overrides.validate(); !reason.empty())
+    throw std::invalid_argument("tuning overrides: " + reason);
+  for (auto& e : tuning.estimators) {
+    if (overrides.contact_rate_variance) {
+      estimation::set_contact_rate_variance(&e.process_noise, *overrides.contact_rate_variance);
+      e.contact_rate_variance = *overrides.contact_rate_variance;
+    }
+    for (std::size_t k = 0; k < e.measurement_rows.size() && k < e.noise_variance.size(); ++k) {
+      const std::string& row = e.measurement_rows[k];
+      if (overrides.zr_dummy_variance && row.rfind("zr_dummy_", 0) == 0) {
+        e.noise_variance[k] = *overrides.zr_dummy_variance;
+        e.noise_source[k] = "override";
+      }
+      if (overrides.zcg_dummy_variance && row == "z_CG_dummy") {
+        e.noise_variance[k] = *overrides.zcg_dummy_variance;
+        e.noise_source[k] = "override";
+      }
+    }
+  }
+  if (overrides.zr_dummy_variance) tuning.zr_dummy_variance = *overrides.zr_dummy_variance;
+  if (overrides.zcg_dummy_variance) tuning.zcg_dummy_variance = *overrides.zcg_dummy_variance;
+  return tuning;
+}
+
 void write_estimate_file(const std::string& path, const estimation::FilterOutput& out,
-                         const estimation::MeasurementSet& set, const std::string& estimator,
-                         const std::string& reference_path, const std::string& reference_fingerprint,
-                         const std::string& model_hash, const std::string& tuning_hash,
-                         const MeasurementNoiseScale& scale) {
+                         const estimation::MeasurementSet& set, const EstimateProvenance& provenance,
+                         bool states_only) {
   if (!out.ok) throw std::runtime_error(path + ": the filter stopped (" + out.error + "); not written as complete");
   io::Hdf5Writer w(path);
-  w.set_format("ridesense-estimate", 1);
-  w.set_attribute("/", "estimator", estimator);
-  w.set_attribute("/", "reference_file", reference_path);
-  w.set_attribute("/", "reference_fingerprint", reference_fingerprint);
-  w.set_attribute("/", "model_hash", model_hash);
-  w.set_attribute("/", "tuning_hash", tuning_hash);
-  w.set_attribute("/", "imu_noise_scale", scale.imu);
-  w.set_attribute("/", "deflection_noise_scale", scale.deflection);
+  w.set_format(kEstimateFormat, kEstimateFormatVersion);
+  w.set_attribute("/", "scenario_id", provenance.scenario_id);
+  w.set_attribute("/", "estimator", provenance.estimator);
+  w.set_attribute("/", "reference_file", provenance.reference_file);
+  w.set_attribute("/", "reference_fingerprint", provenance.reference_fingerprint);
+  w.set_attribute("/", "model_hash", provenance.model_hash);
+  w.set_attribute("/", "tuning_hash", provenance.tuning_hash);
+  w.set_attribute("/", "tuning_overrides", provenance.tuning_overrides);
+  w.set_attribute("/", "imu_noise_scale", provenance.noise.imu);
+  w.set_attribute("/", "deflection_noise_scale", provenance.noise.deflection);
+  w.set_attribute("/", "contents", states_only ? "states" : "full");
   const std::size_t n = out.time.size();
   std::vector<std::string> names, units;
   for (int k = 0; k < reduced::kStateSize; ++k) {
     names.push_back(reduced::state_names()[k]);
     units.push_back(reduced::state_units()[k]);
   }
-  std::vector<double> xs(n * reduced::kStateSize), ps(n * reduced::kStateSize);
+  if (out.state.size() != n || (!states_only && out.variance.size() != n))
+    throw std::invalid_argument(path + ": " + std::to_string(out.state.size()) + " states and " +
+                                std::to_string(out.variance.size()) + " variances for " +
+                                std::to_string(n) + " times");
+  std::vector<double> xs(n * reduced::kStateSize), ps(states_only ? 0 : n * reduced::kStateSize);
   std::vector<std::string> var_units;
   for (const auto& u : units) var_units.push_back("(" + u + ")^2");
   for (std::size_t k = 0; k < n; ++k)
     for (int j = 0; j < reduced::kStateSize; ++j) {
       xs[k * reduced::kStateSize + j] = out.state[k][j];
-      ps[k * reduced::kStateSize + j] = out.variance[k][j];
+      if (!states_only) ps[k * reduced::kStateSize + j] = out.variance[k][j];
     }
   w.write_table("/estimate/time", n, 1, out.time.data(), {"t"}, {"s"});
   w.write_table("/estimate/state", n, reduced::kStateSize, xs.data(), names, units);
+  if (states_only) {
+    w.commit();
+    return;
+  }
   w.write_table("/estimate/variance", n, reduced::kStateSize, ps.data(), names, var_units);
   const std::size_t m = out.update_time.size();
   const int rows = set.size();
@@ -191,6 +265,31 @@ void write_estimate_file(const std::string& path, const estimation::FilterOutput
   w.write_table("/innovation/variance", m, rows, sv.data(), meas_names, sv_units);
   w.write_table("/innovation/nis", m, 1, out.nis.data(), {"nis"}, {"-"});
   w.commit();
+}
+
+EstimateFile read_estimate_file(const std::string& path) {
+  const io::Hdf5Reader r(path);
+  r.require_format(kEstimateFormat, kEstimateFormatVersion);
+  EstimateFile f;
+  f.path = path;
+  EstimateProvenance& p = f.provenance;
+  p.scenario_id = r.string_attribute("/", "scenario_id");
+  p.estimator = r.string_attribute("/", "estimator");
+  p.reference_file = r.string_attribute("/", "reference_file");
+  p.reference_fingerprint = r.string_attribute("/", "reference_fingerprint");
+  p.model_hash = r.string_attribute("/", "model_hash");
+  p.tuning_hash = r.string_attribute("/", "tuning_hash");
+  p.tuning_overrides = r.string_attribute("/", "tuning_overrides");
+  p.noise.imu = r.double_attribute("/", "imu_noise_scale");
+  p.noise.deflection = r.double_attribute("/", "deflection_noise_scale");
+  std::vector<std::string> names(reduced::state_names().begin(), reduced::state_names().end());
+  const io::Table time = r.read_table("/estimate/time", 1, 0, {"t"});
+  const io::Table state = r.read_table("/estimate/state", reduced::kStateSize, time.rows, names);
+  f.time = time.data;
+  f.state.resize(state.rows);
+  for (std::size_t k = 0; k < state.rows; ++k)
+    for (int j = 0; j < reduced::kStateSize; ++j) f.state[k][j] = state.data[k * reduced::kStateSize + j];
+  return f;
 }
 
 }  // namespace ridesense::pipeline

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,12 +43,61 @@ struct RunErrors {
   double pitch = 0, roll = 0, suspension_deflection = 0, contact_point_height = 0, loaded_radius = 0;
 };
 RunErrors run_errors(const estimation::FilterOutput& out, const estimation::TruthRun& truth);
+/// The same from the estimated states alone (e.g. read back from an estimate file).
+RunErrors run_errors(const std::vector<reduced::StateVec>& estimate, const estimation::TruthRun& truth);
 
-/// Writes an estimate file (temp + rename, status last).
+/// Changes to a tuning for the tuning-sensitivity sweep (paper section 5.3, Figs. 16-18): each
+/// set entry replaces the tuned value in every estimator.
+struct TuningOverrides {
+  std::optional<double> contact_rate_variance;  ///< sigma^2(zr_dot), the Q entries of zr_dot [m^2/s^2]
+  std::optional<double> zr_dummy_variance;      ///< R of the four contact-height dummies [m^2]
+  std::optional<double> zcg_dummy_variance;     ///< R of the z_CG dummy [m^2]
+
+  bool empty() const;
+  /// Empty if every set value is finite and > 0, else a one-line reason naming the option.
+  std::string validate() const;
+  /// "" when empty, else e.g. "contact_rate_variance=0.01 zr_dummy_variance=0.0001" (%.17g).
+  std::string describe() const;
+};
+
+/// `tuning` with the overrides applied (Q via estimation::set_contact_rate_variance, R entries
+/// by row name). Throws std::invalid_argument if validate() fails.
+estimation::TuningParameters apply_tuning_overrides(estimation::TuningParameters tuning,
+                                                    const TuningOverrides& overrides);
+
+/// Where an estimate came from: recorded in its file, checked by `evaluate`.
+struct EstimateProvenance {
+  std::string scenario_id;            ///< the reference run's id
+  std::string estimator;              ///< "imu" or "imu+deflection"
+  std::string reference_file;         ///< path of the reference file as given to ekf-run
+  std::string reference_fingerprint;  ///< its fingerprint (io::reference_fingerprint)
+  std::string model_hash, tuning_hash;
+  std::string tuning_overrides;       ///< TuningOverrides::describe(), "" for none
+  MeasurementNoiseScale noise;
+};
+
+/// Format name and version of estimate files (SPEC section 5).
+inline constexpr const char* kEstimateFormat = "ridesense-estimate";
+inline constexpr int kEstimateFormatVersion = 2;
+
+/// Writes an estimate file (temp + rename, status last): /estimate/{time,state,variance},
+/// /innovation/{time,innovation,variance,nis}, root attributes from `provenance`. With
+/// `states_only` only /estimate/{time,state} (half the size; for sweeps, where only the errors
+/// are evaluated); root attribute "contents" says which ("full" or "states").
 void write_estimate_file(const std::string& path, const estimation::FilterOutput& out,
-                         const estimation::MeasurementSet& set, const std::string& estimator,
-                         const std::string& reference_path, const std::string& reference_fingerprint,
-                         const std::string& model_hash, const std::string& tuning_hash,
-                         const MeasurementNoiseScale& scale);
+                         const estimation::MeasurementSet& set, const EstimateProvenance& provenance,
+                         bool states_only = false);
+
+/// An estimate file read back: the provenance and the estimated states (eq. 53) at 1 kHz.
+struct EstimateFile {
+  std::string path;
+  EstimateProvenance provenance;
+  std::vector<double> time;                 ///< [s]
+  std::vector<reduced::StateVec> state;     ///< x_hat at each time
+};
+
+/// Reads and checks an estimate file (format, version, status complete, 30 state columns in the
+/// order of reduced::state_names(), time rows equal to state rows). Throws io::Hdf5Error.
+EstimateFile read_estimate_file(const std::string& path);
 
 }  // namespace ridesense::pipeline

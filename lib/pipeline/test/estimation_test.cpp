@@ -120,15 +120,59 @@ TEST_F(EstimationTest, EstimateFileRoundTrip) {
   const auto out = estimation::run_filter(*model_, settings, measurement_vectors(settings.measurements, refs_[0], *model_),
                                           static_cast<long>(refs_[0].truth_time.rows) - 1);
   const std::string path = (*dir_ / "estimate" / "imu.h5").string();
-  write_estimate_file(path, out, settings.measurements, "imu", refs_[0].path, "fp", "mh", "th", {});
+  EstimateProvenance provenance;
+  provenance.scenario_id = refs_[0].scenario_id;
+  provenance.estimator = "imu";
+  provenance.reference_file = refs_[0].path;
+  provenance.reference_fingerprint = "fp";
+  provenance.model_hash = "mh";
+  provenance.tuning_hash = "th";
+  provenance.tuning_overrides = "zr_dummy_variance=0.01";
+  provenance.noise.imu = 0.5;
+  write_estimate_file(path, out, settings.measurements, provenance);
+  const EstimateFile back = read_estimate_file(path);
+  EXPECT_EQ(back.provenance.scenario_id, refs_[0].scenario_id);
+  EXPECT_EQ(back.provenance.tuning_overrides, "zr_dummy_variance=0.01");
+  EXPECT_EQ(back.provenance.noise.imu, 0.5);
+  EXPECT_EQ(back.provenance.noise.deflection, 1.0);
+  ASSERT_EQ(back.state.size(), out.state.size());
+  EXPECT_EQ(back.state[123], out.state[123]);
+  EXPECT_EQ(back.time, out.time);
   io::Hdf5Reader r(path);
-  r.require_format("ridesense-estimate", 1);
+  r.require_format("ridesense-estimate", 2);
   const io::Table x = r.read_table("/estimate/state", reduced::kStateSize, out.time.size());
   EXPECT_EQ(x.columns[reduced::StateIndex::kZr], "zr_FL");
   EXPECT_EQ(x.at(10, 3), out.state[10][3]);
   const io::Table nu = r.read_table("/innovation/innovation", settings.measurements.size(), out.update_time.size());
   EXPECT_EQ(nu.columns[0], "accel_y");
   EXPECT_EQ(r.string_attribute("/", "estimator"), "imu");
+}
+
+TEST_F(EstimationTest, TuningOverridesReplaceOnlyTheirEntries) {
+  TuningOverrides o;
+  EXPECT_TRUE(o.empty());
+  EXPECT_EQ(o.describe(), "");
+  o.contact_rate_variance = 0.25;
+  o.zr_dummy_variance = 1e-4;
+  EXPECT_EQ(o.describe(), "contact_rate_variance=0.25 zr_dummy_variance=0.0001");
+  const estimation::TuningParameters t = apply_tuning_overrides(*tuning_, o);
+  for (std::size_t e = 0; e < t.estimators.size(); ++e) {
+    const auto& before = tuning_->estimators[e];
+    const auto& after = t.estimators[e];
+    for (int i = 0; i < 4; ++i) {
+      const int k = reduced::StateIndex::kZrDot + i;
+      EXPECT_EQ(after.process_noise(k, k), 0.25);
+    }
+    EXPECT_EQ(after.process_noise(0, 0), before.process_noise(0, 0));
+    for (std::size_t k = 0; k < after.noise_variance.size(); ++k) {
+      if (after.measurement_rows[k].rfind("zr_dummy_", 0) == 0)
+        EXPECT_EQ(after.noise_variance[k], 1e-4);
+      else
+        EXPECT_EQ(after.noise_variance[k], before.noise_variance[k]) << after.measurement_rows[k];
+    }
+  }
+  o.zcg_dummy_variance = -1.0;
+  EXPECT_THROW(apply_tuning_overrides(*tuning_, o), std::invalid_argument);
 }
 
 TEST_F(EstimationTest, MismatchedTuningRowsAndHashesAreRejected) {

@@ -1,0 +1,108 @@
+// evaluate: RMSE of estimate files against their reference runs, grouped and aggregated (paper
+// section 5); `report` builds every table of the paper from a results folder, ours beside theirs.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.h"
+#include "io/config_error.h"
+#include "io/hdf5_file.h"
+#include "io/text_file.h"
+#include "pipeline/evaluate.h"
+#include "pipeline/report.h"
+
+int main(int argc, char** argv) {
+  using namespace ridesense;
+  CLI::App app{
+      "evaluate: errors of the estimator (ekf-run) and of the open-loop reduced model (fitmodel "
+      "openloop) against the reference runs (mbsim generate), as in ISA Transactions 172 (2026) "
+      "83-104, section 5. Per run: RMSE of pitch, roll, suspension deflection, contact-point "
+      "height and loaded radius (the last three: mean of the four corners' RMSE); per group of "
+      "runs: mean, sample std and max."};
+  app.require_subcommand(1);
+
+  pipeline::ReportOptions report;
+  std::string out_dir = "results";
+  auto* rep = app.add_subcommand(
+      "report",
+      "every table of the paper (6, 8-16 and the tuning sensitivity) from a results folder laid out "
+      "as scripts/reproduce.sh and the sweep scripts write it (docs/evaluate.md); writes "
+      "<out>/report.md, <out>/report.json (keyed like the paper's tables.yaml, with a timing "
+      "block), <out>/tables/*.csv and <out>/runs/*.csv, and prints report.md");
+  rep->add_option("--results", report.results_dir, "results folder to read")->capture_default_str();
+  rep->add_option("--reference", report.reference_dir, "folder of reference files")->capture_default_str();
+  rep->add_option("--paper", report.paper_path, "the paper's numbers")->capture_default_str();
+  rep->add_option("--timing", report.timing_path, "file of '<stage> <seconds>' lines for the timing block");
+  rep->add_option("-o,--out", out_dir, "where to write the report")->capture_default_str();
+
+  std::vector<std::string> estimates;
+  std::string reference_dir = "data/reference", group_by = "symmetry", csv_path, runs_csv_path;
+  bool relative = false, no_fingerprint = false;
+  auto* tab = app.add_subcommand(
+      "table",
+      "one table from any estimate files or folders (a folder of <estimator>/ sub-folders is "
+      "read whole), grouped by a scenario field; prints Markdown");
+  tab->add_option("estimates", estimates, "estimate files or folders (ekf-run output)")->required();
+  tab->add_option("--reference", reference_dir, "folder of reference files")->capture_default_str();
+  tab->add_option("--group-by", group_by, "symmetry, side, shape, speed, height, length, estimator or all")
+      ->capture_default_str();
+  tab->add_flag("--relative", relative,
+                "RMSE of each signal minus its steady-state value (mean over the flat lead-in before "
+                "the obstacle), estimate and truth separately (Tables 12-13)");
+  tab->add_flag("--no-fingerprint-check", no_fingerprint,
+                "score estimates even if they were made from another version of the reference file");
+  tab->add_option("--csv", csv_path, "also write the group table as CSV here");
+  tab->add_option("--runs-csv", runs_csv_path, "also write the per-run errors as CSV here");
+
+  if (const int status = apps::parse_command_line(app, "evaluate", argc, argv); status >= 0) return status;
+  try {
+    if (*rep) {
+      const pipeline::Report r = pipeline::build_report(report, &std::cerr);
+      pipeline::write_report(r, out_dir);
+      std::cout << r.markdown();
+      const auto problems = pipeline::check_report_keys(r.json(), report.paper_path);
+      for (const auto& p : problems) std::cerr << "evaluate: report.json: " << p << "\n";
+      return problems.empty() ? 0 : 1;
+    }
+    pipeline::ReferenceSet refs(reference_dir);
+    std::vector<std::string> files;
+    for (const auto& e : estimates) {
+      const auto more = pipeline::estimate_files_in(e);
+      files.insert(files.end(), more.begin(), more.end());
+    }
+    pipeline::group_label(pipeline::EvaluatedRun{}, group_by);  // unknown field: fail before reading
+    pipeline::EvaluateOptions options;
+    options.check_fingerprint = !no_fingerprint;
+    const auto runs = pipeline::evaluate_estimates(files, refs, options);
+    const auto rows = pipeline::group_runs(runs, group_by, relative);
+    std::cout << (relative ? "RMSE relative to the steady state" : "RMSE") << ", " << runs.size()
+              << " runs, grouped by " << group_by << "\n\n"
+              << pipeline::format_group_table(rows, group_by);
+    if (!csv_path.empty()) {
+      std::string csv = "estimator,group,variable,runs,mean,std,max,max_abs_mean\n";
+      for (const auto& row : rows)
+        for (int m = 0; m < pipeline::kMetricCount; ++m) {
+          if (row.rmse[m].count == 0) continue;
+          char b[160];
+          std::snprintf(b, sizeof b, ",%zu,%.17g,%.17g,%.17g,%.17g\n", row.rmse[m].count, row.rmse[m].mean,
+                        row.rmse[m].std, row.rmse[m].max, row.max_abs[m].mean);
+          csv += row.estimator + "," + row.group + "," + pipeline::metric_key(static_cast<pipeline::Metric>(m)) + b;
+        }
+      io::write_file_atomically(csv_path, csv);
+    }
+    if (!runs_csv_path.empty()) io::write_file_atomically(runs_csv_path, pipeline::runs_csv(runs, relative));
+    return 0;
+  } catch (const io::ConfigError& e) {
+    std::cerr << "evaluate: " << e.what() << "\n";
+    return apps::kExitBadInput;
+  } catch (const io::Hdf5Error& e) {
+    std::cerr << "evaluate: " << e.what() << "\n";
+    return apps::kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "evaluate: " << e.what() << "\n";
+    return apps::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "evaluate: " << e.what() << "\n";
+    return 1;
+  }
+}

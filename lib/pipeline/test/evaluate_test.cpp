@@ -1,0 +1,278 @@
+#include "pipeline/evaluate.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "io/config_loader.h"
+#include "pipeline/ekf_run.h"
+#include "pipeline/generate.h"
+#include "pipeline/report.h"
+#include "pipeline/tuneq.h"
+#include "reduced/fit.h"
+
+namespace ridesense::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSource = RIDESENSE_SOURCE_DIR;
+
+RideSignals ramp_signals(std::size_t n) {
+  RideSignals s;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = 1e-3 * static_cast<double>(k);
+    s.time.push_back(t);
+    s.z_cg.push_back(0.36 + 0.01 * std::sin(7 * t));
+    s.roll.push_back(0.002 * std::sin(3 * t));
+    s.pitch.push_back(0.01 * std::cos(5 * t));
+    for (int i = 0; i < 4; ++i) {
+      s.deflection[i].push_back(0.5 + 0.02 * std::sin((i + 2) * t));
+      s.contact_height[i].push_back(0.05 * std::sin((i + 1) * t));
+      s.loaded_radius[i].push_back(0.29 + 0.001 * std::cos((i + 3) * t));
+    }
+  }
+  return s;
+}
+
+TEST(CompareRuns, ConstantOffsetsGiveExactRmseAndVanishRelatively) {
+  const RideSignals truth = ramp_signals(2000);
+  RideSignals est = truth;
+  for (double& v : est.pitch) v += 1e-3;
+  for (double& v : est.roll) v -= 2e-4;
+  for (int i = 0; i < 4; ++i) {
+    for (double& v : est.deflection[i]) v += 1e-3 * (i + 1);  // 1, 2, 3, 4 mm
+    for (double& v : est.contact_height[i]) v -= 0.01;
+  }
+  const RunComparison c = compare_runs(est, truth);
+  EXPECT_NEAR(c.rmse[int(Metric::kPitch)], 1e-3, 1e-15);
+  EXPECT_NEAR(c.rmse[int(Metric::kRoll)], 2e-4, 1e-15);
+  EXPECT_NEAR(c.rmse[int(Metric::kSuspensionDeflection)], 2.5e-3, 1e-15);  // mean of the corners
+  EXPECT_NEAR(c.max_abs[int(Metric::kSuspensionDeflection)], 2.5e-3, 1e-15);
+  EXPECT_NEAR(c.rmse[int(Metric::kContactPointHeight)], 0.01, 1e-15);
+  // r_l estimate is independent of the contact-height shift here (it is its own signal).
+  EXPECT_EQ(c.rmse[int(Metric::kLoadedRadius)], 0.0);
+  EXPECT_EQ(c.rmse[int(Metric::kCentreOfGravity)], 0.0);
+
+  const evaluation::SteadyStateWindow w{0, 300};
+  const RunComparison r = compare_runs(est, truth, &w);
+  for (int m = 0; m < kMetricCount; ++m) EXPECT_NEAR(r.rmse[m], 0.0, 1e-15) << metric_key(Metric(m));
+}
+
+TEST(CompareRuns, KnownSinusoidalErrorAndLengthMismatch) {
+  const RideSignals truth = ramp_signals(4000);
+  RideSignals est = truth;
+  // error a sin(2 pi k / 1000) over 4 whole periods: rmse a / sqrt(2) exactly up to rounding
+  for (std::size_t k = 0; k < est.pitch.size(); ++k) est.pitch[k] += 3e-3 * std::sin(2 * M_PI * k / 1000.0);
+  EXPECT_NEAR(compare_runs(est, truth).rmse[int(Metric::kPitch)], 3e-3 / std::sqrt(2.0), 1e-15);
+  RideSignals short_est = est;
+  short_est.pitch.pop_back();
+  EXPECT_THROW(compare_runs(short_est, truth), std::invalid_argument);
+}
+
+EvaluatedRun run_with(const std::string& estimator, double speed, vehicle::ObstacleSide side, double pitch_rmse) {
+  EvaluatedRun r;
+  r.estimator = estimator;
+  r.scenario.speed = speed;
+  r.scenario.shape = vehicle::ObstacleShape::kBump;
+  r.scenario.height = 0.05;
+  r.scenario.length = 1.0;
+  r.scenario.side = side;
+  r.errors.rmse.fill(NAN);
+  r.errors.max_abs.fill(NAN);
+  r.errors.rmse[int(Metric::kPitch)] = pitch_rmse;
+  r.errors.max_abs[int(Metric::kPitch)] = 2 * pitch_rmse;
+  r.relative = r.errors;
+  return r;
+}
+
+TEST(GroupRuns, GroupsByScenarioFieldsWithExactAggregates) {
+  using vehicle::ObstacleSide;
+  const std::vector<EvaluatedRun> runs = {
+      run_with("imu", 10.0, ObstacleSide::kBoth, 1.0), run_with("imu", 5.0, ObstacleSide::kLeft, 2.0),
+      run_with("imu", 7.5, ObstacleSide::kRight, 4.0), run_with("imu", 10.0, ObstacleSide::kLeft, 6.0),
+      run_with("imu+deflection", 5.0, ObstacleSide::kBoth, 3.0)};
+  const auto by_symmetry = group_runs(runs, "symmetry");
+  ASSERT_EQ(by_symmetry.size(), 3u);  // imu sym, imu asym, imu+deflection sym
+  EXPECT_EQ(by_symmetry[0].group, "symmetric");
+  EXPECT_EQ(by_symmetry[1].group, "asymmetric");
+  const auto& asym = by_symmetry[1].rmse[int(Metric::kPitch)];
+  EXPECT_EQ(asym.count, 3u);
+  EXPECT_DOUBLE_EQ(asym.mean, 4.0);
+  EXPECT_DOUBLE_EQ(asym.std, 2.0);  // sample std of 2, 4, 6
+  EXPECT_DOUBLE_EQ(asym.max, 6.0);
+  EXPECT_DOUBLE_EQ(by_symmetry[1].max_abs[int(Metric::kPitch)].mean, 8.0);
+  EXPECT_EQ(by_symmetry[1].rmse[int(Metric::kRoll)].count, 0u);  // NaN values are not aggregated
+
+  const auto by_speed = group_runs(runs, "speed");
+  ASSERT_GE(by_speed.size(), 3u);
+  EXPECT_EQ(by_speed[0].group, "5.0");  // numeric order, not text order
+  EXPECT_EQ(by_speed[1].group, "7.5");
+  EXPECT_EQ(by_speed[2].group, "10.0");
+  EXPECT_DOUBLE_EQ(by_speed[2].rmse[int(Metric::kPitch)].mean, 3.5);
+  EXPECT_EQ(group_label(runs[1], "side"), "left");
+  EXPECT_EQ(group_label(runs[1], "shape"), "bump");
+  EXPECT_THROW(group_label(runs[0], "colour"), std::invalid_argument);
+  EXPECT_THROW(metric_from_key("yaw"), std::invalid_argument);
+}
+
+/// A three-run dataset, a model and a tuning; estimates laid out as the report expects.
+class ReportTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::temp_directory_path() / ("ridesense_report_" + std::to_string(::getpid())));
+    fs::remove_all(*dir_);
+    const auto vehicle = io::load_vehicle(kSource + "/configs/vehicle.yaml");
+    const auto sensors = io::load_sensors(kSource + "/configs/sensors.yaml");
+    const auto scenarios = io::load_scenarios_from_string(
+        "format: ridesense-scenarios\nversion: 1\ndefaults: {obstacle_time_s: 0.5, duration_s: 2.0}\nruns:\n"
+        "  - {shape: bump, speed_mps: 10.0, height_m: 0.05, length_m: 1.0, side: both}\n"
+        "  - {shape: pothole, speed_mps: 7.5, height_m: 0.10, length_m: 1.0, side: left}\n"
+        "  - {shape: bump, speed_mps: 10.0, height_m: 0.10, length_m: 1.0, side: right}\n",
+        "report_test.yaml");
+    GenerateOptions g;
+    g.output_dir = (*dir_ / "reference").string();
+    g.jobs = 2;
+    ASSERT_EQ(generate_reference_dataset(vehicle, sensors, scenarios, g).count(RunStatus::kDone), 3);
+    std::vector<io::ReferenceFile> refs;
+    for (const auto& run : scenarios.runs) refs.push_back(io::read_reference_file(reference_path(g.output_dir, run.id)));
+    const multibody::VehicleModel mb(vehicle.parameters);
+    const reduced::ReducedModel model(reduced::fit_reduced_model(mb).parameters);
+    TuneOptions tune;
+    tune.optimise = false;
+    const auto tuning = tune_estimators(model, refs, sensors.parameters, 9.81, tune);
+    EkfRunOptions o;
+    o.inputs = expand_inputs({g.output_dir});
+    o.estimators = {"imu", "imu+deflection"};
+    o.jobs = 2;
+    o.model_hash = "test-model";
+    o.tuning_hash = "test-tuning";
+    const fs::path results = *dir_ / "results";
+    o.output_dir = (results / "baseline").string();
+    baseline_ = new EkfRunSummary(run_estimators(model, tuning, o));
+    for (const char* s : {"0.5", "0.25"}) {
+      EkfRunOptions n = o;
+      n.states_only = true;
+      n.noise.imu = std::stod(s);
+      n.output_dir = (results / "noise" / (std::string("imu-") + s)).string();
+      run_estimators(model, tuning, n);
+      n.noise.imu = 1.0;
+      n.noise.deflection = std::stod(s);
+      n.estimators = {"imu+deflection"};
+      n.output_dir = (results / "noise" / (std::string("deflection-") + s)).string();
+      run_estimators(model, tuning, n);
+    }
+    EkfRunOptions p = o;  // a "perturbed" set: the nominal model again, to exercise the layout
+    p.states_only = true;
+    p.output_dir = (results / "perturbation" / "p1").string();
+    run_estimators(model, tuning, p);
+    EkfRunOptions t = o;
+    t.estimators = {"imu"};
+    t.states_only = true;
+    t.overrides.zr_dummy_variance = 1e-4;
+    t.output_dir = (results / "tuning" / "zr_variance-1e-4").string();
+    run_estimators(model, tuning, t);
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+    delete baseline_;
+  }
+  static fs::path* dir_;
+  static EkfRunSummary* baseline_;
+};
+fs::path* ReportTest::dir_ = nullptr;
+EkfRunSummary* ReportTest::baseline_ = nullptr;
+
+TEST_F(ReportTest, EvaluateAgreesWithTheFilterRunsOwnErrors) {
+  ASSERT_EQ(baseline_->failed(), 0);
+  ReferenceSet refs((*dir_ / "reference").string());
+  const auto runs = evaluate_estimates(estimate_files_in((*dir_ / "results" / "baseline").string()), refs, {});
+  ASSERT_EQ(runs.size(), 6u);
+  for (const auto& r : runs) {
+    const EstimatorRun* own = nullptr;
+    for (const auto& b : baseline_->runs)
+      if (b.id == r.id && b.estimator == r.estimator) own = &b;
+    ASSERT_NE(own, nullptr) << r.id;
+    EXPECT_DOUBLE_EQ(r.errors.rmse[int(Metric::kPitch)], own->errors.pitch);
+    EXPECT_DOUBLE_EQ(r.errors.rmse[int(Metric::kRoll)], own->errors.roll);
+    EXPECT_DOUBLE_EQ(r.errors.rmse[int(Metric::kSuspensionDeflection)], own->errors.suspension_deflection);
+    EXPECT_DOUBLE_EQ(r.errors.rmse[int(Metric::kContactPointHeight)], own->errors.contact_point_height);
+    EXPECT_DOUBLE_EQ(r.errors.rmse[int(Metric::kLoadedRadius)], own->errors.loaded_radius);
+    EXPECT_LE(r.relative.rmse[int(Metric::kPitch)], 10 * r.errors.rmse[int(Metric::kPitch)]);
+  }
+}
+
+TEST_F(ReportTest, ReportHasEveryTableWithItsInputsAndValidatesAgainstThePaperKeys) {
+  ReportOptions o;
+  o.results_dir = (*dir_ / "results").string();
+  o.reference_dir = (*dir_ / "reference").string();
+  o.paper_path = kSource + "/configs/paper_tables.yaml";
+  const Report report = build_report(o);
+  std::map<std::string, bool> present;
+  for (const auto& t : report.tables) present[t.key] = t.present;
+  EXPECT_FALSE(present["table6_reduced_vs_reference"]);  // no open-loop files here
+  EXPECT_FALSE(present["table8_observability_rank"]);
+  for (const char* k : {"table10_rmse_symmetric", "table11_rmse_asymmetric", "table12_rmse_perturbed_symmetric",
+                        "table13_rmse_perturbed_asymmetric", "table14_estimator1_imu_noise",
+                        "table15_estimator2_imu_noise", "table16_estimator2_deflection_noise", "tuning_sensitivity"})
+    EXPECT_TRUE(present[k]) << k;
+  const std::string json = report.json();
+  const auto problems = check_report_keys(json, o.paper_path);
+  for (const auto& p : problems) ADD_FAILURE() << p;
+  EXPECT_NE(json.find("\"not_run\": {\"table6_reduced_vs_reference\""), std::string::npos);
+  EXPECT_NE(json.find("\"timing\": {\"evaluate\": "), std::string::npos);
+
+  // A table with a wrong key is caught.
+  std::string broken = json;
+  const auto at = broken.find("\"suspension_deflection\"");
+  ASSERT_NE(at, std::string::npos);
+  broken.replace(at, 23, "\"suspension_deflexion\"");
+  EXPECT_FALSE(check_report_keys(broken, o.paper_path).empty());
+
+  write_report(report, (*dir_ / "out").string());
+  EXPECT_TRUE(fs::exists(*dir_ / "out" / "report.md"));
+  EXPECT_TRUE(fs::exists(*dir_ / "out" / "tables" / "table10_rmse_symmetric.csv"));
+  EXPECT_TRUE(fs::exists(*dir_ / "out" / "runs" / "table13_rmse_perturbed_asymmetric.csv"));
+}
+
+TEST_F(ReportTest, AnEstimateOfAnotherDatasetOrAMissingReferenceIsRefused) {
+  ReferenceSet refs((*dir_ / "reference").string());
+  const auto files = estimate_files_in((*dir_ / "results" / "baseline").string());
+  const EstimateFile est = read_estimate_file(files[0]);
+  EXPECT_FALSE(est.provenance.reference_fingerprint.empty());
+  EXPECT_EQ(est.provenance.model_hash, "test-model");
+
+  // The same states, recorded as made from another version of the reference file.
+  estimation::FilterOutput out;
+  out.time = est.time;
+  out.state = est.state;
+  EstimateProvenance foreign = est.provenance;
+  foreign.reference_fingerprint = "another-dataset";
+  const std::string path = (*dir_ / "foreign" / "imu" / (est.provenance.scenario_id + ".h5")).string();
+  write_estimate_file(path, out, estimation::estimator_measurements(1), foreign, /*states_only=*/true);
+  try {
+    evaluate_estimates({path}, refs, {});
+    ADD_FAILURE() << "expected a fingerprint error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("another-dataset"), std::string::npos) << e.what();
+  }
+  EvaluateOptions lax;
+  lax.check_fingerprint = false;
+  EXPECT_EQ(evaluate_estimates({path}, refs, lax).size(), 1u);
+
+  const fs::path other = *dir_ / "other_reference";
+  fs::create_directories(other);
+  ReferenceSet empty(other.string());
+  try {
+    evaluate_estimates({files[0]}, empty, {});
+    ADD_FAILURE() << "expected an error";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find(est.provenance.scenario_id), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace ridesense::pipeline

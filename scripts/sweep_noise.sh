@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Sensor-noise sweep (paper section 5.4, Tables 14-16): both estimators with 0.5 and 0.25 of the
+# IMU noise, estimator 2 with 0.5 and 0.25 of the deflection noise. ekf-run regenerates the
+# measured signals from the clean ones with the scaled noise and scales R to match.
+#
+#   scripts/sweep_noise.sh [options]
+#
+# Writes <results>/noise/<imu|deflection>-<scale>/<estimator>/<id>.h5 (states only), then
+# `evaluate report` puts them in Tables 14-16. Six jobs, run by GNU parallel with --joblog and
+# --resume: an interrupted sweep skips the jobs that finished (and ekf-run inside a job skips
+# the runs that finished). The job list is <results>/sweeps/noise/jobs.txt (docs/sweeps.md).
+set -euo pipefail
+
+# shellcheck source-path=SCRIPTDIR source=lib/common.sh
+source "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")/lib/common.sh"
+# shellcheck source-path=SCRIPTDIR source=lib/sweep.sh
+source "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")/lib/sweep.sh"
+readonly TAG=sweep_noise.sh
+
+if ! rs_sweep_parse_args "${TAG}" "$@"; then
+  sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'
+  echo "options:"
+  rs_sweep_usage
+  exit 0
+fi
+cd "$(rs_repo_root)"
+
+jobs_file="${rs_sweep_results}/sweeps/noise/jobs.txt"
+mkdir -p "$(dirname "${jobs_file}")"
+{
+  for kind in imu deflection; do
+    for scale in 0.5 0.25; do
+      if [[ ${kind} == imu ]]; then estimators=(imu imu+deflection); else estimators=(imu+deflection); fi
+      for est in "${estimators[@]}"; do
+        printf '%q %q --model %q --tuning %q --estimator %s --%s-noise-scale %s --out %q --states-only --jobs 1 --quiet\n' \
+          "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
+          "${rs_sweep_models}/tuning.yaml" "${est}" "${kind}" "${scale}" \
+          "${rs_sweep_results}/noise/${kind}-${scale}"
+      done
+    done
+  done
+} > "${jobs_file}.tmp" && mv -f "${jobs_file}.tmp" "${jobs_file}"
+
+if ((rs_sweep_list_only)); then cat "${jobs_file}"; exit 0; fi
+rs_sweep_require "${TAG}" "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
+  "${rs_sweep_models}/tuning.yaml"
+rs_sweep_run "${TAG}" noise "${jobs_file}"

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Filter-tuning sweep (paper section 5.3, Figs. 16-18): the estimator re-run with one tuning
+# entry changed at a time, every other entry as tuneq left it:
+#   contact_rate_variance  sigma^2(zr_dot), Q of the contact-point rates [m^2/s^2]  (Figs. 16-17)
+#   zr_variance            R of the contact-height dummies [m^2]                    (Fig. 18)
+#   zcg_variance           R of the z_CG dummy [m^2]
+#
+#   scripts/sweep_tuning.sh [--estimator imu|imu+deflection|both] [options]
+#
+# Writes <results>/tuning/<entry>-<value>/<estimator>/<id>.h5 (states only); `evaluate report`
+# tabulates the mean RMSE per setting (tables/tuning_sensitivity.csv) and
+# scripts/plot_tuning.py draws it. Estimator 1 by default, as in the paper. GNU parallel with
+# --joblog/--resume; job list <results>/sweeps/tuning/jobs.txt (docs/sweeps.md).
+set -euo pipefail
+
+# shellcheck source-path=SCRIPTDIR source=lib/common.sh
+source "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")/lib/common.sh"
+# shellcheck source-path=SCRIPTDIR source=lib/sweep.sh
+source "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")/lib/sweep.sh"
+readonly TAG=sweep_tuning.sh
+
+estimator=imu
+args=()
+while (($# > 0)); do
+  case "$1" in
+    --estimator) (($# >= 2)) || rs_die "${TAG}" "--estimator needs a value"; estimator="$2"; shift ;;
+    *) args+=("$1") ;;
+  esac
+  shift
+done
+case "${estimator}" in
+  imu | imu+deflection | both) ;;
+  *) rs_die "${TAG}" "--estimator expects imu, imu+deflection or both, got '${estimator}'" ;;
+esac
+if ! rs_sweep_parse_args "${TAG}" "${args[@]+"${args[@]}"}"; then
+  sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
+  echo "options:"
+  echo "  --estimator E   imu (default), imu+deflection or both"
+  rs_sweep_usage
+  exit 0
+fi
+cd "$(rs_repo_root)"
+
+# The values tried (the tuned ones lie inside each range: docs/sweeps.md).
+contact_rate_values=(1e-3 1e-2 1e-1 1e0 1e1)
+zr_values=(1e-5 1e-4 1e-3 1e-2)
+zcg_values=(1e-6 1e-4 1e-2)
+
+jobs_file="${rs_sweep_results}/sweeps/tuning/jobs.txt"
+mkdir -p "$(dirname "${jobs_file}")"
+job() {  # <option> <entry> <value>
+  printf '%q %q --model %q --tuning %q --estimator %s --%s %s --out %q --states-only --jobs 1 --quiet\n' \
+    "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
+    "${rs_sweep_models}/tuning.yaml" "${estimator}" "$1" "$3" "${rs_sweep_results}/tuning/$2-$3"
+}
+{
+  for v in "${contact_rate_values[@]}"; do job contact-rate-variance contact_rate_variance "${v}"; done
+  for v in "${zr_values[@]}"; do job zr-variance zr_variance "${v}"; done
+  for v in "${zcg_values[@]}"; do job zcg-variance zcg_variance "${v}"; done
+} > "${jobs_file}.tmp" && mv -f "${jobs_file}.tmp" "${jobs_file}"
+
+if ((rs_sweep_list_only)); then cat "${jobs_file}"; exit 0; fi
+rs_sweep_require "${TAG}" "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
+  "${rs_sweep_models}/tuning.yaml"
+rs_sweep_run "${TAG}" tuning "${jobs_file}"

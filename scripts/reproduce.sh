@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Reproduce the paper's pipeline on the shipped defaults, from a fresh Debian 12 machine:
-# install what is missing, build, and run every stage that exists so far.
+# install what is missing, build, run every stage and every sweep, and print every table of the
+# paper (6, 8-16), ours beside theirs.
 #
 #   scripts/reproduce.sh [--jobs N] [--force]
 #
@@ -13,12 +14,17 @@
 #   fit           fitmodel fit: the reduced model -> models/reduced.yaml
 #   openloop      fitmodel openloop: Table 6 -> results/openloop
 #   tuneq         tuneq: Q, R, sigma^2(zr_dot) -> models/tuning.yaml
-#   ekf-run       both estimators over the 72 runs: Tables 10-11 -> results/<estimator>/
+#   ekf-run       both estimators over the 72 runs -> results/baseline/<estimator>/
 #   observability ranks of Tables 8-9 -> results/observability
+#   perturbation  scripts/sweep_perturbation.sh: 5 perturbed vehicles, re-fitted models (Tables 12-13)
+#   noise         scripts/sweep_noise.sh: 0.5 and 0.25 of the sensor noise (Tables 14-16)
+#   tuning        scripts/sweep_tuning.sh: sigma^2(zr_dot) and dummy variances (Figs. 16-18)
+#   evaluate      evaluate report: every table -> results/report.{md,json}, results/tables/*.csv
 #   figures       plots into results/figures
-# Complete, up-to-date dataset files are skipped, so a second run only redoes what changed
-# (--force regenerates the dataset). Ends with every table, ours beside the paper's, also in
-# results/report.md, and the wall time of each stage.
+# Complete, up-to-date files are skipped (dataset files, estimate files, finished sweep jobs),
+# so a second run only redoes what changed (--force regenerates the dataset and re-runs the
+# filters). Ends with every table, ours beside the paper's (results/report.md), and the wall
+# time of each stage (also in report.json's "timing" block).
 set -euo pipefail
 
 # shellcheck source-path=SCRIPTDIR source=lib/common.sh
@@ -32,7 +38,7 @@ while (($# > 0)); do
     --jobs) (($# >= 2)) || rs_die "${TAG}" "--jobs needs a value"; jobs="$2"; shift ;;
     --jobs=*) jobs="${1#--jobs=}" ;;
     --force) force=(--force) ;;
-    -h | --help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,26p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) rs_die "${TAG}" "unknown argument '$1' (see --help)" ;;
   esac
   shift
@@ -45,15 +51,20 @@ mbsim=build/apps/mbsim
 
 names=() ; times=()
 t_all="$(rs_now_us)"
+mkdir -p results
+timing=results/timing.txt
+: > "${timing}"
 stage() {
-  local name="$1" start
+  local name="$1" start us
   shift
   echo
   echo "== ${name}: $*"
   start="$(rs_now_us)"
   "$@"
+  us="$(($(rs_now_us) - start))"
   names+=("${name}")
-  times+=("$(($(rs_now_us) - start))")
+  times+=("${us}")
+  printf '%s %d.%06d\n' "${name}" "$((us / 1000000))" "$((us % 1000000))" >> "${timing}"
 }
 
 stage deps ./scripts/install_deps.sh
@@ -70,12 +81,15 @@ stage openloop bash -c "build/apps/fitmodel openloop --model models/reduced.yaml
   --data data/reference --out results/openloop --jobs ${jobs} > results/openloop/stdout.txt"
 stage tuneq build/apps/tuneq --model models/reduced.yaml --sensors configs/sensors.yaml \
   --data data/reference --out models/tuning.yaml --jobs "${jobs}"
+filter_force=()
+((${#force[@]})) && filter_force=(--force)
 stage ekf-run bash -c "build/apps/ekf-run data/reference --model models/reduced.yaml \
-  --tuning models/tuning.yaml --out results --jobs ${jobs} --quiet > results/tables_10_11.md"
-if [[ -x build/apps/observability ]]; then
-  stage observability bash -c "build/apps/observability --model models/reduced.yaml --data data/reference \
-    --out results/observability --jobs ${jobs} > results/observability_stdout.txt"
-fi
+  --tuning models/tuning.yaml --out results/baseline --jobs ${jobs} --quiet ${filter_force[*]} > results/ekf_run_stdout.txt"
+stage observability bash -c "build/apps/observability --model models/reduced.yaml --data data/reference \
+  --out results/observability --jobs ${jobs} > results/observability_stdout.txt"
+stage perturbation ./scripts/sweep_perturbation.sh --jobs "${jobs}"
+stage noise ./scripts/sweep_noise.sh --jobs "${jobs}"
+stage tuning ./scripts/sweep_tuning.sh --jobs "${jobs}"
 mkdir -p results/figures
 plot() {
   /usr/bin/python3 scripts/plot_run.py "data/reference/$1.h5" -o "results/figures/$1.png"
@@ -84,15 +98,21 @@ stage figures bash -c "$(declare -f plot); plot bump_v10.0_h0.10_l1.00_left && p
   && /usr/bin/python3 scripts/plot_fit.py results/fit/samples.csv -o results/figures \
   && /usr/bin/python3 scripts/plot_openloop.py data/reference/bump_v10.0_h0.10_l1.00_left.h5 \
      results/openloop/bump_v10.0_h0.10_l1.00_left.h5 -o results/figures/openloop_bump_v10.0_h0.10_l1.00_left.png"
-
-{
-  echo "# ridesense: the paper's tables, ours beside theirs"
-  echo
-  cat results/openloop/table6.md
-  echo
-  [[ -f results/observability_stdout.txt ]] && cat results/observability_stdout.txt && echo
-  cat results/tables_10_11.md
-} > results/report.md.tmp && mv results/report.md.tmp results/report.md
+# Last, so that its timing block holds every stage before it (and its own time as "evaluate").
+echo
+echo "== evaluate: build/apps/evaluate report --timing ${timing}"
+build/apps/evaluate report --results results --reference data/reference --timing "${timing}" --out results \
+  > /dev/null
+if [[ -x scripts/plot_sensitivity.py || -f scripts/plot_sensitivity.py ]]; then
+  /usr/bin/python3 scripts/plot_sensitivity.py results -o results/figures || rs_log "${TAG}" "plot_sensitivity.py failed (figures only)"
+fi
+if [[ -f scripts/plot_estimates.py ]]; then
+  for id in bump_v10.0_h0.10_l1.00_left pothole_v7.5_h0.05_l1.25_both; do
+    /usr/bin/python3 scripts/plot_estimates.py "data/reference/${id}.h5" "results/baseline/imu/${id}.h5" \
+      "results/baseline/imu+deflection/${id}.h5" -o "results/figures/estimates_${id}.png" \
+      || rs_log "${TAG}" "plot_estimates.py failed on ${id} (figures only)"
+  done
+fi
 echo
 cat results/report.md
 echo

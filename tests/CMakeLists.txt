@@ -14,6 +14,8 @@ set(ridesense_cli_tests
   interrupt
   static_kinematics
   plot
+  sweeps
+  evaluate
 )
 
 foreach(name ${ridesense_cli_tests})

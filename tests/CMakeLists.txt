@@ -13,6 +13,7 @@ set(ridesense_cli_tests
   generate_smoke
   interrupt
   static_kinematics
+  perturb
   plot
   sweeps
   evaluate

@@ -1,0 +1,212 @@
+#include "io/vehicle_writer.h"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+
+#include "io/text_file.h"
+
+namespace ridesense::io {
+
+namespace {
+
+using vehicle::AxleParameters;
+using vehicle::BodyInertia;
+using vehicle::Hardpoints;
+using vehicle::VehicleParameters;
+
+/// The factor io::load_vehicle multiplies millimetres by (config_loader.cpp).
+constexpr double kMetresPerMillimetre = 1e-3;
+constexpr double kMillimetresPerMetre = 1e3;
+/// Neighbours of v * 1e3 tried when no short decimal reproduces v (see find_millimetres).
+constexpr int kMillimetreNeighbours = 4;
+/// Width of "<point>:" plus padding in the hardpoint block, as in configs/vehicle.yaml.
+constexpr std::size_t kHardpointKeyWidth = 19;
+
+/// The hardpoints of paper Table 1, in the order and with the key names of the vehicle file.
+struct HardpointKey {
+  const char* key;
+  Vec3 Hardpoints::*member;
+};
+constexpr std::array<HardpointKey, 11> kHardpointKeys = {{
+    {"wheel_centre", &Hardpoints::wheel_centre},
+    {"lca_front", &Hardpoints::lca_front},
+    {"lca_outer", &Hardpoints::lca_outer},
+    {"lca_rear", &Hardpoints::lca_rear},
+    {"uca_front", &Hardpoints::uca_front},
+    {"uca_outer", &Hardpoints::uca_outer},
+    {"uca_rear", &Hardpoints::uca_rear},
+    {"tierod_inner", &Hardpoints::tierod_inner},
+    {"tierod_outer", &Hardpoints::tierod_outer},
+    {"strut_lower_mount", &Hardpoints::strut_lower_mount},
+    {"strut_top_mount", &Hardpoints::strut_top_mount},
+}};
+constexpr std::array<const char*, 3> kAxisNames = {"x", "y", "z"};
+/// ISO 8855 -> paper_body: x -> -x, y -> -y, z -> z (the loader's conversion, inverted).
+constexpr std::array<double, 3> kPaperBodySign = {-1.0, -1.0, 1.0};
+
+bool same_bits(double a, double b) {
+  std::uint64_t x = 0, y = 0;
+  std::memcpy(&x, &a, sizeof x);
+  std::memcpy(&y, &b, sizeof y);
+  return x == y;
+}
+
+/// A finite number as yaml_number, else std::invalid_argument naming the key.
+std::string finite_number(double value, const std::string& key) {
+  if (!std::isfinite(value)) throw std::invalid_argument("vehicle file: " + key + ": not a finite number");
+  return yaml_number(value);
+}
+
+std::string vector_text(const Vec3& v, const std::string& key) {
+  return "[" + finite_number(v.x(), key) + ", " + finite_number(v.y(), key) + ", " +
+         finite_number(v.z(), key) + "]";
+}
+
+/// A double d [mm], as short in decimal as possible, with d * 1e-3 == metres bit for bit: first
+/// v * 1e3 rounded to 1, 2, ..., 17 significant digits (the shipped "-1233" and perturb_vehicle's
+/// whole micrometres are found here), then the doubles next to v * 1e3.
+double find_millimetres(double metres, const std::string& key) {
+  if (!std::isfinite(metres)) throw std::invalid_argument("vehicle file: " + key + ": not a finite number");
+  const double guess = metres * kMillimetresPerMetre;
+  char buffer[64];
+  for (int digits = 1; digits <= 17; ++digits) {
+    const auto printed = std::to_chars(buffer, buffer + sizeof buffer, guess,
+                                       std::chars_format::general, digits);
+    double candidate = 0.0;
+    const auto parsed = std::from_chars(buffer, printed.ptr, candidate);
+    if (parsed.ec == std::errc() && same_bits(candidate * kMetresPerMillimetre, metres))
+      return candidate;
+  }
+  double below = guess, above = guess;
+  for (int step = 0; step < kMillimetreNeighbours; ++step) {
+    below = std::nextafter(below, -INFINITY);
+    above = std::nextafter(above, INFINITY);
+    if (same_bits(below * kMetresPerMillimetre, metres)) return below;
+    if (same_bits(above * kMetresPerMillimetre, metres)) return above;
+  }
+  throw std::invalid_argument("vehicle file: " + key + ": " + yaml_number(metres) +
+                              " m is not d * 1e-3 for any double d [mm], so no vehicle file "
+                              "reproduces it exactly");
+}
+
+void append_body(std::string& out, const char* indent, const char* key, const BodyInertia& body,
+                 const std::string& path) {
+  out += std::string(indent) + key + ": {mass_kg: " + finite_number(body.mass, path + ".mass_kg") +
+         ", inertia_kgm2: " + vector_text(body.moments, path + ".inertia_kgm2") + "}\n";
+}
+
+void append_axle(std::string& out, const AxleParameters& axle, const std::string& name) {
+  out += name + ":\n  hardpoints_mm:\n";
+  for (const HardpointKey& point : kHardpointKeys) {
+    const Vec3& p = axle.left_hardpoints.*point.member;
+    std::string line = std::string("    ") + point.key + ":";
+    line.resize(4 + kHardpointKeyWidth, ' ');
+    line += "[";
+    for (int i = 0; i < 3; ++i) {
+      const std::string key = name + ".hardpoints_mm." + point.key + "[" + std::to_string(i) + "]";
+      const double iso_mm = find_millimetres(p[i], key);
+      line += (i > 0 ? ", " : "") + yaml_number(kPaperBodySign[i] * iso_mm);
+    }
+    out += line + "]\n";
+  }
+  append_body(out, "  ", "suspension_body", axle.suspension, name + ".suspension_body");
+  append_body(out, "  ", "wheel", axle.wheel, name + ".wheel");
+  out += "  spring: {stiffness_npm: " + finite_number(axle.spring_stiffness, name + ".spring.stiffness_npm") +
+         ", damping_nspm: " + finite_number(axle.spring_damping, name + ".spring.damping_nspm") +
+         ", natural_length_m: " +
+         finite_number(axle.spring_natural_length, name + ".spring.natural_length_m") + "}\n";
+  out += "  tyre: {stiffness_npm: " + finite_number(axle.tyre_stiffness, name + ".tyre.stiffness_npm") +
+         ", damping_nspm: " + finite_number(axle.tyre_damping, name + ".tyre.damping_nspm") +
+         ", unloaded_radius_m: " +
+         finite_number(axle.tyre_unloaded_radius, name + ".tyre.unloaded_radius_m") + "}\n";
+}
+
+void append_comment(std::string& out, const std::string& comment) {
+  if (comment.empty()) return;
+  std::size_t start = 0;
+  while (start < comment.size()) {
+    std::size_t end = comment.find('\n', start);
+    if (end == std::string::npos) end = comment.size();
+    std::string line = comment.substr(start, end - start);
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    out += line.empty() ? "#\n" : "# " + line + "\n";
+    start = end + 1;
+  }
+}
+
+/// Compares field by field; records the first difference.
+class Comparison {
+ public:
+  void number(const std::string& key, double a, double b) {
+    if (difference_.empty() && !same_bits(a, b))
+      difference_ = key + ": " + yaml_number(a) + " vs " + yaml_number(b);
+  }
+  void vector(const std::string& key, const Vec3& a, const Vec3& b) {
+    for (int i = 0; i < 3; ++i) number(key + "." + kAxisNames[i], a[i], b[i]);
+  }
+  void text(const std::string& key, const std::string& a, const std::string& b) {
+    if (difference_.empty() && a != b) difference_ = key + ": " + yaml_quoted(a) + " vs " + yaml_quoted(b);
+  }
+  void body(const std::string& key, const BodyInertia& a, const BodyInertia& b) {
+    number(key + ".mass_kg", a.mass, b.mass);
+    vector(key + ".inertia_kgm2", a.moments, b.moments);
+  }
+  void axle(const std::string& key, const AxleParameters& a, const AxleParameters& b) {
+    for (const HardpointKey& point : kHardpointKeys) {
+      vector(key + ".hardpoints." + point.key, a.left_hardpoints.*point.member,
+             b.left_hardpoints.*point.member);
+    }
+    body(key + ".suspension_body", a.suspension, b.suspension);
+    body(key + ".wheel", a.wheel, b.wheel);
+    number(key + ".spring.stiffness_npm", a.spring_stiffness, b.spring_stiffness);
+    number(key + ".spring.damping_nspm", a.spring_damping, b.spring_damping);
+    number(key + ".spring.natural_length_m", a.spring_natural_length, b.spring_natural_length);
+    number(key + ".tyre.stiffness_npm", a.tyre_stiffness, b.tyre_stiffness);
+    number(key + ".tyre.damping_nspm", a.tyre_damping, b.tyre_damping);
+    number(key + ".tyre.unloaded_radius_m", a.tyre_unloaded_radius, b.tyre_unloaded_radius);
+  }
+  const std::string& difference() const { return difference_; }
+
+ private:
+  std::string difference_;
+};
+
+}  // namespace
+
+std::string vehicle_yaml(const VehicleParameters& vehicle, const std::string& header_comment) {
+  if (vehicle.name.empty()) throw std::invalid_argument("vehicle file: name: empty");
+  std::string out;
+  append_comment(out, header_comment);
+  out += "format: ridesense-vehicle\n";
+  out += "version: 1\n";
+  out += "name: " + yaml_quoted(vehicle.name) + "\n";
+  out += "gravity_mps2: " + finite_number(vehicle.gravity, "gravity_mps2") + "\n";
+  out += "hardpoint_frame: paper_body\n\n";
+  append_body(out, "", "chassis", vehicle.chassis, "chassis");
+  out += "\n";
+  append_axle(out, vehicle.front, "front");
+  out += "\n";
+  append_axle(out, vehicle.rear, "rear");
+  return out;
+}
+
+void write_vehicle_file(const std::string& path, const VehicleParameters& vehicle,
+                        const std::string& header_comment) {
+  write_file_atomically(path, vehicle_yaml(vehicle, header_comment), "vehicle file");
+}
+
+std::string first_vehicle_difference(const VehicleParameters& a, const VehicleParameters& b) {
+  Comparison c;
+  c.text("name", a.name, b.name);
+  c.number("gravity_mps2", a.gravity, b.gravity);
+  c.body("chassis", a.chassis, b.chassis);
+  c.axle("front", a.front, b.front);
+  c.axle("rear", a.rear, b.rear);
+  return c.difference();
+}
+
+}  // namespace ridesense::io

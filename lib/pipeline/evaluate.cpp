@@ -166,6 +166,14 @@ ReferenceSet::ReferenceSet(std::string folder) : folder_(std::move(folder)) {
   if (!fs::is_directory(folder_)) throw std::invalid_argument(folder_ + ": not a folder of reference files");
 }
 
+std::vector<std::string> ReferenceSet::ids() const {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(folder_))
+    if (e.path().extension() == ".h5") out.push_back(e.path().stem().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 const ReferenceSet::Run& ReferenceSet::get(const std::string& id) {
   auto it = runs_.find(id);
   if (it != runs_.end()) return *it->second;

@@ -96,6 +96,8 @@ class ReferenceSet {
   /// The reference run `id`, read on first use. Throws io::Hdf5Error (unreadable or missing file).
   const Run& get(const std::string& id);
   const std::string& folder() const { return folder_; }
+  /// The scenario ids of the folder's reference files (*.h5 stems), sorted.
+  std::vector<std::string> ids() const;
 
  private:
   std::string folder_;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <optional>
 #include <algorithm>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 
@@ -251,13 +252,23 @@ ReportTable rmse_table(const GroupTableSpec& spec, const std::vector<EvaluatedRu
   return t;
 }
 
-std::vector<EvaluatedRun> evaluate_folder(const fs::path& dir, ReferenceSet& refs,
-                                          std::map<std::string, std::size_t>* counts, std::ostream* log) {
+std::vector<EvaluatedRun> evaluate_folder(const fs::path& dir, ReferenceSet& refs, Report* report,
+                                          std::ostream* log) {
   const auto files = estimates_under(dir);
   if (files.empty()) return {};
   auto runs = evaluate_estimates(files, refs, {});
-  (*counts)[dir.string()] = runs.size();
+  report->runs[dir.string()] = runs.size();
   if (log) *log << "evaluate: " << dir.string() << ": " << runs.size() << " estimate files\n";
+  // Reference runs without an estimate, per estimator present.
+  std::map<std::string, std::vector<std::string>> have;
+  for (const auto& r : runs) have[r.estimator].push_back(r.id);
+  const std::vector<std::string> ids = refs.ids();
+  for (auto& [estimator, got] : have) {
+    std::sort(got.begin(), got.end());
+    std::vector<std::string> missing;
+    std::set_difference(ids.begin(), ids.end(), got.begin(), got.end(), std::back_inserter(missing));
+    if (!missing.empty()) report->missing[(dir / estimator).string()] = missing;
+  }
   return runs;
 }
 
@@ -326,8 +337,7 @@ ReportTable noise_table(const NoiseTableSpec& spec, const std::vector<std::vecto
 
 // ---- tuning sensitivity --------------------------------------------------------------------
 
-ReportTable tuning_table(const ReportOptions& o, ReferenceSet& refs, std::map<std::string, std::size_t>* counts,
-                         std::ostream* log) {
+ReportTable tuning_table(const ReportOptions& o, ReferenceSet& refs, Report* counts, std::ostream* log) {
   const std::string key = "tuning_sensitivity";
   const std::string title = "Tuning sensitivity (paper section 5.3, Figs. 16-18): mean RMSE per setting";
   const fs::path dir = fs::path(o.results_dir) / "tuning";
@@ -417,7 +427,7 @@ Report build_report(const ReportOptions& o, std::ostream* log) {
   for (auto& t : tables8_9(o, paper)) report.tables.push_back(std::move(t));
 
   // Tables 10-11: baseline, absolute RMSE.
-  const auto baseline = evaluate_folder(results / "baseline", refs, &report.runs, log);
+  const auto baseline = evaluate_folder(results / "baseline", refs, &report, log);
   const std::vector<GroupRow> baseline_rows = group_runs(baseline, "symmetry");
   const GroupTableSpec t10{"table10_rmse_symmetric", "Table 10: RMSE, symmetric runs (mean / std / max over runs)", "symmetric"};
   const GroupTableSpec t11{"table11_rmse_asymmetric", "Table 11: RMSE, asymmetric runs (mean / std / max over runs)", "asymmetric"};
@@ -435,7 +445,7 @@ Report build_report(const ReportOptions& o, std::ostream* log) {
       if (e.is_directory()) sets.push_back(e.path());
     std::sort(sets.begin(), sets.end());
     for (const auto& s : sets) {
-      auto runs = evaluate_folder(s, refs, &report.runs, log);
+      auto runs = evaluate_folder(s, refs, &report, log);
       perturbed.insert(perturbed.end(), runs.begin(), runs.end());
     }
   }
@@ -461,7 +471,7 @@ Report build_report(const ReportOptions& o, std::ostream* log) {
     for (const char* s : {"0.5", "0.25"}) {
       const fs::path dir = results / "noise" / (spec.kind + "-" + s);
       if (!noise_rows.count(dir.string()))
-        noise_rows[dir.string()] = group_runs(evaluate_folder(dir, refs, &report.runs, log), "symmetry");
+        noise_rows[dir.string()] = group_runs(evaluate_folder(dir, refs, &report, log), "symmetry");
       if (!find_row(noise_rows[dir.string()], spec.estimator, "symmetric")) missing.push_back(dir.string());
       columns.push_back(noise_rows[dir.string()]);
     }
@@ -475,7 +485,7 @@ Report build_report(const ReportOptions& o, std::ostream* log) {
     }
   }
 
-  report.tables.push_back(tuning_table(o, refs, &report.runs, log));
+  report.tables.push_back(tuning_table(o, refs, &report, log));
   report.timing.emplace_back("evaluate", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return report;
 }
@@ -488,6 +498,17 @@ std::string Report::markdown() const {
   for (const auto& t : tables) {
     out += "## " + t.title + "\n\n";
     out += t.present ? t.markdown : "(" + t.missing + ")\n";
+    out += "\n";
+  }
+  if (!missing.empty()) {
+    out += "## Runs without an estimate (the filter stopped on them, or they were not run; not in any mean)\n\n"
+           "| folder | runs | scenario ids |\n|---|---|---|\n";
+    for (const auto& [dir, ids] : missing) {
+      std::string list;
+      for (std::size_t i = 0; i < ids.size() && i < 8; ++i) list += (i ? ", " : "") + ids[i];
+      if (ids.size() > 8) list += ", ...";
+      out += "| " + dir + " | " + std::to_string(ids.size()) + " | " + list + " |\n";
+    }
     out += "\n";
   }
   if (!timing.empty()) {
@@ -523,7 +544,15 @@ std::string Report::json() const {
     out += std::string(first ? "" : ", ") + "{\"folder\": " + quoted(dir) + ", \"estimates\": " + std::to_string(n) + "}";
     first = false;
   }
-  out += "],\n  \"timing\": {";
+  out += "],\n  \"missing\": {";
+  first = true;
+  for (const auto& [dir, ids] : missing) {
+    out += std::string(first ? "" : ", ") + quoted(dir) + ": [";
+    for (std::size_t i = 0; i < ids.size(); ++i) out += (i ? ", " : "") + quoted(ids[i]);
+    out += "]";
+    first = false;
+  }
+  out += "},\n  \"timing\": {";
   first = true;
   for (const auto& [name, s] : timing) {
     out += std::string(first ? "" : ", ") + quoted(name) + ": " + g17(s);

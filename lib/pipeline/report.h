@@ -50,6 +50,9 @@ struct Report {
   std::vector<ReportTable> tables;
   std::vector<std::pair<std::string, double>> timing;  ///< stage, wall seconds
   std::map<std::string, std::size_t> runs;             ///< evaluated runs per input folder
+  /// Per estimator folder (<folder>/<estimator>): the reference runs without an estimate file
+  /// there (the filter failed on them, or they were not run). They are not in any mean.
+  std::map<std::string, std::vector<std::string>> missing;
   std::string markdown() const;
   std::string json() const;
 };

@@ -15,6 +15,7 @@ set(ridesense_cli_tests
   static_kinematics
   perturb
   plot
+  plot_estimates
   sweeps
   evaluate
 )

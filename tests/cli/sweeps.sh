@@ -84,10 +84,17 @@ kill -KILL -- "-$pid" 2>/dev/null || true
 wait "$pid" 2>/dev/null || true
 killed_at=$(wc -l <"$RECORD")
 ((killed_at >= 2 && killed_at < 6)) || fail "the kill came at $killed_at of 6 jobs; expected part-way"
+# The jobs the joblog records as finished at the kill must not run again. (A job that finished
+# its work but was killed before parallel logged it is redone: that is allowed.)
+logged=$(awk -F'\t' 'NR > 1 && $7 == 0 { print $9 }' "$TMP/r/sweeps/noise/joblog")
+[[ -n "$logged" ]] || fail "no job was logged as finished before the kill"
 sweep --jobs 2 2>"$TMP/log3" || fail "resume after SIGKILL failed: $(cat "$TMP/log3")"
-# every job's output folder recorded exactly once: finished ones were not redone
-dups=$(cut -d' ' -f1,2 "$RECORD" | sort | uniq -d)
-[[ -z "$dups" ]] || fail "jobs redone after the kill: $dups"
+while IFS= read -r cmd; do
+  est=$(grep -o -- '--estimator [^ ]*' <<<"$cmd" | cut -d' ' -f2)
+  out=$(grep -o -- '--out [^ ]*' <<<"$cmd" | cut -d' ' -f2)
+  n=$(grep -c -x -F -- "$out $est" "$RECORD" || true)
+  [[ $n == 1 ]] || fail "job '$out $est' was finished at the kill but ran $n times"
+done <<<"$logged"
 [[ $(sort -u "$RECORD" | wc -l) == 6 ]] || fail "not every job ran after the resume"
 
 # A failing job: the others finish, the failed one is listed, exit 1; --retry-failed runs only it.

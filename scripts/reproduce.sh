@@ -87,9 +87,15 @@ stage ekf-run bash -c "build/apps/ekf-run data/reference --model models/reduced.
   --tuning models/tuning.yaml --out results/baseline --jobs ${jobs} --quiet ${filter_force[*]} > results/ekf_run_stdout.txt"
 stage observability bash -c "build/apps/observability --model models/reduced.yaml --data data/reference \
   --out results/observability --jobs ${jobs} > results/observability_stdout.txt"
-stage perturbation ./scripts/sweep_perturbation.sh --jobs "${jobs}"
-stage noise ./scripts/sweep_noise.sh --jobs "${jobs}"
-stage tuning ./scripts/sweep_tuning.sh --jobs "${jobs}"
+# A sweep job whose filter stopped on some runs (e.g. a perturbed model that diverges) fails;
+# the sweep lists it, the other jobs finish, and the report lists the runs without an estimate.
+# That is a result, not a reason to stop the reproduction.
+sweep() {
+  "$@" || rs_log "${TAG}" "$1: some jobs failed (listed above); the report lists the runs without an estimate"
+}
+stage perturbation sweep ./scripts/sweep_perturbation.sh --jobs "${jobs}"
+stage noise sweep ./scripts/sweep_noise.sh --jobs "${jobs}"
+stage tuning sweep ./scripts/sweep_tuning.sh --jobs "${jobs}"
 mkdir -p results/figures
 plot() {
   /usr/bin/python3 scripts/plot_run.py "data/reference/$1.h5" -o "results/figures/$1.png"

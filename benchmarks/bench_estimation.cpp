@@ -1,7 +1,14 @@
 // Benchmarks of the reduced model and the estimator: one f_mb evaluation, with its Jacobian,
-// the fitmodel fit, one EKF time and measurement step, and one whole 5 s estimator run
-// (counter `realtime_factor` = simulated time / wall time, per core).
+// the fitmodel fit, one EKF time and measurement step, one whole 5 s estimator run (counter
+// `realtime_factor` = simulated time / CPU time of the benchmark thread, i.e. per core) and the
+// pieces of an EKF step (BM_EkfPiece*: state propagation, A P A^T + Q, h and H, the Joseph-form
+// update, the Cholesky check of P) at a running filter's state.
 #include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <map>
+
+#include "estimation/kalman_update.h"
 
 #include "estimation/filter_run.h"
 #include "io/config_loader.h"
@@ -66,8 +73,14 @@ void BM_EkfStep(benchmark::State& state) {
 }
 BENCHMARK(BM_EkfStep)->Arg(1)->Arg(2)->ArgName("estimator");
 
-void BM_EstimatorRun(benchmark::State& state) {
-  // A 5 s reference run (10 cm bump, left) simulated once, then the filter over it.
+struct ReferenceInputs {
+  estimation::EkfSettings settings;
+  std::vector<estimation::MeasVec> measurements;  ///< at 1 kHz, row k at t = k ms
+};
+
+/// A 5 s reference run (10 cm bump, left) simulated once, its sensor signals as the measured
+/// vectors of one estimator (the other rows at their static values).
+const ReferenceInputs& reference_inputs(int estimator) {
   static const auto run = [] {
     vehicle::Scenario s;
     s.speed = 10.0;
@@ -78,24 +91,134 @@ void BM_EstimatorRun(benchmark::State& state) {
     return multibody::simulate_scenario(multibody_model(), s, {});
   }();
   static const auto sensors = multibody::simulate_sensors(run.samples, 1e-3, {}, 9.81, 7);
-  const auto s = settings_for(static_cast<int>(state.range(0)));
-  std::vector<estimation::MeasVec> ys(sensors.time.size(), estimation::MeasVec(s.measurements.size()));
-  for (std::size_t k = 0; k < ys.size(); ++k) {
-    estimation::measure(reduced_model(), s.measurements, 9.81, s.initial_state, &ys[k], nullptr);
-    ys[k][0] = sensors.accelerometer(k, 1);
-    ys[k][1] = sensors.accelerometer(k, 2);
-    ys[k][2] = sensors.gyroscope(k, 0);
-    ys[k][3] = sensors.gyroscope(k, 1);
+  static std::map<int, ReferenceInputs> cache;
+  auto it = cache.find(estimator);
+  if (it != cache.end()) return it->second;
+  ReferenceInputs in;
+  in.settings = settings_for(estimator);
+  const auto& s = in.settings;
+  in.measurements.assign(sensors.time.size(), estimation::MeasVec(s.measurements.size()));
+  for (std::size_t k = 0; k < in.measurements.size(); ++k) {
+    auto& y = in.measurements[k];
+    estimation::measure(reduced_model(), s.measurements, 9.81, s.initial_state, &y, nullptr);
+    y[0] = sensors.accelerometer(k, 1);
+    y[1] = sensors.accelerometer(k, 2);
+    y[2] = sensors.gyroscope(k, 0);
+    y[3] = sensors.gyroscope(k, 1);
   }
+  return cache.emplace(estimator, std::move(in)).first->second;
+}
+
+void BM_EstimatorRun(benchmark::State& state) {
+  const auto& in = reference_inputs(static_cast<int>(state.range(0)));
   double simulated = 0;
   for (auto _ : state) {
-    const auto out = estimation::run_filter(reduced_model(), s, ys, 5000);
+    const auto out = estimation::run_filter(reduced_model(), in.settings, in.measurements, 5000);
     if (!out.ok) state.SkipWithError(out.error.c_str());
     simulated += 5.0;
   }
   state.counters["realtime_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_EstimatorRun)->Arg(1)->Arg(2)->ArgName("estimator")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// The same with one FilterOutput reused run after run, as ekf-run's workers do: the output's
+// memory is touched once, not once per run.
+void BM_EstimatorRunReusedOutput(benchmark::State& state) {
+  const auto& in = reference_inputs(static_cast<int>(state.range(0)));
+  estimation::FilterOutput out;
+  double simulated = 0;
+  for (auto _ : state) {
+    estimation::run_filter(reduced_model(), in.settings, in.measurements, 5000, &out);
+    if (!out.ok) state.SkipWithError(out.error.c_str());
+    benchmark::DoNotOptimize(out.state.data());
+    simulated += 5.0;
+  }
+  state.counters["realtime_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_EstimatorRunReusedOutput)->Arg(1)->Arg(2)->ArgName("estimator")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// The pieces of one EKF step, at the filter's state after 2 s of the reference run (a P with
+// the correlations of a running filter, not the initial diagonal one).
+struct Snapshot {
+  estimation::EkfSettings settings;
+  reduced::StateVec x;
+  estimation::StateMat p;
+  estimation::MeasVec y;
+};
+const Snapshot& snapshot(int estimator) {
+  static std::map<int, Snapshot> cache;
+  auto it = cache.find(estimator);
+  if (it != cache.end()) return it->second;
+  const auto& in = reference_inputs(estimator);
+  estimation::Ekf ekf(reduced_model(), in.settings);
+  for (long n = 1; n <= 2000; ++n) {
+    ekf.predict();
+    if (n % 4 == 0) ekf.update(in.measurements[n / 4]);
+  }
+  ekf.predict();
+  Snapshot s{in.settings, ekf.state(), ekf.covariance(), in.measurements[501]};
+  return cache.emplace(estimator, std::move(s)).first->second;
+}
+
+void BM_EkfPieceStatePropagation(benchmark::State& state) {
+  const auto& s = snapshot(static_cast<int>(state.range(0)));
+  estimation::TimeUpdateFactors f;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(estimation::propagate(reduced_model(), s.x, 1e-3, nullptr, &f).data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_EkfPieceStatePropagation)->Arg(1)->ArgName("estimator");
+
+void BM_EkfPieceCovariancePropagation(benchmark::State& state) {
+  // P- = A P A^T + Q as in Ekf::predict (including one copy of P per iteration, about 0.1 us).
+  const auto& s = snapshot(static_cast<int>(state.range(0)));
+  estimation::TimeUpdateFactors f;
+  estimation::propagate(reduced_model(), s.x, 1e-3, nullptr, &f);
+  for (auto _ : state) {
+    estimation::StateMat p = s.p;
+    estimation::propagate_covariance(f, &p, &s.settings.process_noise);
+    benchmark::DoNotOptimize(p.data());
+  }
+}
+BENCHMARK(BM_EkfPieceCovariancePropagation)->Arg(1)->ArgName("estimator");
+
+void BM_EkfPieceMeasure(benchmark::State& state) {
+  const auto& s = snapshot(static_cast<int>(state.range(0)));
+  estimation::MeasVec h;
+  estimation::MeasJac hj;
+  for (auto _ : state) {
+    estimation::measure(reduced_model(), s.settings.measurements, 9.81, s.x, &h, &hj);
+    benchmark::DoNotOptimize(hj.data());
+  }
+}
+BENCHMARK(BM_EkfPieceMeasure)->Arg(1)->Arg(2)->ArgName("estimator");
+
+void BM_EkfPieceKalmanUpdate(benchmark::State& state) {
+  const auto& s = snapshot(static_cast<int>(state.range(0)));
+  estimation::MeasVec h;
+  estimation::MeasJac hj;
+  estimation::measure(reduced_model(), s.settings.measurements, 9.81, s.x, &h, &hj);
+  for (auto _ : state) {
+    reduced::StateVec x = s.x;
+    estimation::StateMat p = s.p;
+    estimation::KalmanUpdate<reduced::kStateSize> k;
+    benchmark::DoNotOptimize(k.apply(&x, &p, s.y, h, hj, s.settings.noise_variance));
+    benchmark::DoNotOptimize(p.data());
+  }
+}
+BENCHMARK(BM_EkfPieceKalmanUpdate)->Arg(1)->Arg(2)->ArgName("estimator");
+
+void BM_EkfPieceCholesky30(benchmark::State& state) {
+  // The positive-definiteness check after every measurement update.
+  const auto& s = snapshot(1);
+  for (auto _ : state) {
+    estimation::StateMat f = s.p;
+    benchmark::DoNotOptimize(estimation::kalman_detail::cholesky_lower_in_place(f, reduced::kStateSize));
+    benchmark::DoNotOptimize(f.data());
+  }
+}
+BENCHMARK(BM_EkfPieceCholesky30);
 
 }  // namespace
 

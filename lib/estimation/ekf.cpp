@@ -14,31 +14,41 @@ using reduced::StateIndex;
 using reduced::StateVec;
 constexpr int kN = reduced::kStateSize;
 
+StateVec propagate_with(const reduced::ReducedModel& model, const StateVec& x, double dt,
+                        StateMat* a, TimeUpdateFactors* factors, reduced::ModelDerivatives& dyn,
+                        reduced::ModelDerivatives& rates);
+
 }  // namespace
 
 StateVec propagate(const reduced::ReducedModel& model, const StateVec& x, double dt,
                    StateMat* a, TimeUpdateFactors* factors) {
-  reduced::ModelDerivatives dyn;
-  model.accelerations(x, &dyn, a != nullptr || factors != nullptr);  // eq. 54
+  // With factors, the model writes straight into them (every entry it uses is overwritten, so a
+  // reused TimeUpdateFactors needs no zeroing).
+  if (factors) return propagate_with(model, x, dt, a, factors, factors->dynamics, factors->strut);
+  reduced::ModelDerivatives dyn, rates;
+  return propagate_with(model, x, dt, a, nullptr, dyn, rates);
+}
+
+namespace {
+
+StateVec propagate_with(const reduced::ReducedModel& model, const StateVec& x, double dt,
+                        StateMat* a, TimeUpdateFactors* factors, reduced::ModelDerivatives& dyn,
+                        reduced::ModelDerivatives& rates) {
+  const bool jacobians = a != nullptr || factors != nullptr;
+  model.accelerations(x, &dyn, jacobians);  // eq. 54
   StateVec next = x;
   next.segment<7>(StateIndex::kZDot) += dt * dyn.z_ddot;                          // eq. 56
   next.segment<7>(StateIndex::kZ) += dt * x.segment<7>(StateIndex::kZDot);
   next.segment<4>(StateIndex::kDl) += dt * x.segment<4>(StateIndex::kDlDot);
   next.segment<4>(StateIndex::kZr) += dt * x.segment<4>(StateIndex::kZrDot);
-  reduced::ModelDerivatives rates;
-  model.strut_rates(next, &rates, a != nullptr || factors != nullptr);            // eq. 55
+  model.strut_rates(next, &rates, jacobians);                                     // eq. 55
   next.segment<4>(StateIndex::kDlDot) = rates.dl_dot;
   next.segment<4>(StateIndex::kZrDot) = next.segment<4>(StateIndex::kZDot + StateIndex::kWheel);  // eq. 57
   if (factors) {
     factors->dt = dt;
-    factors->inverse_mass = dyn.inverse_mass;
-    factors->force_jacobian = dyn.force_jacobian;
-    factors->inverse_mass_rate = dyn.inverse_mass_rate;
-    factors->strut_rate_jacobian = rates.dl_dot_jacobian;
-    factors->force_nonzeros.clear();
-    for (int c = 0; c < kN; ++c)
-      for (int r = 0; r < 7; ++r)
-        if (dyn.force_jacobian(r, c) != 0.0) factors->force_nonzeros.emplace_back(r, c);
+    factors->force.assign(dyn.force_jacobian);
+    factors->inverse_mass_rate.assign(dyn.inverse_mass_rate);
+    factors->strut_rate.assign(rates.dl_dot_jacobian);
   }
   if (!a) return next;
   StateMat& j = *a;
@@ -69,6 +79,8 @@ StateVec propagate(const reduced::ReducedModel& model, const StateVec& x, double
   return next;
 }
 
+}  // namespace
+
 StateMat propagate_covariance(const StateMat& a, const StateMat& p, double dt) {
   constexpr int kV = 15;  // velocity block: z_dot, dl_dot, zr_dot
   constexpr int kD = 11;  // distinct velocity rows: z_dot (7) and dl_dot (4)
@@ -93,51 +105,98 @@ StateMat propagate_covariance(const StateMat& a, const StateMat& p, double dt) {
 
 namespace {
 
-/// Y = B X for the 11 distinct velocity rows B of A, X with 30 rows (see TimeUpdateFactors).
+constexpr int kV = 15;  // velocity block: z_dot, dl_dot, zr_dot; the position block follows
+constexpr int kD = 11;  // distinct velocity rows of A: z_dot (7) and dl_dot (4)
+
+/// Velocity row r of A is distinct row d(r): the zr_dot rows 11..14 repeat the wheel rows 3..6.
+constexpr int distinct_row(int r) { return r < kD ? r : r - (kD - StateIndex::kWheel); }
+
+/// Z = X B^T for the 11 distinct velocity rows B of A (see TimeUpdateFactors), X with K rows and
+/// 30 columns, column-major: every column of Z (or of the partial product X D^T) is a sum of
+/// multiples of columns of X (or of earlier partial columns), formed C rows at a time in
+/// registers, all stages for one chunk of rows before the next.
 template <int K>
-Eigen::Matrix<double, 11, K> apply_velocity_rows(const TimeUpdateFactors& f,
-                                                 const Eigen::Matrix<double, kN, K>& x) {
-  // z_dot rows: X_zdot + dt (M^-1 (D X) + C X_dl).
-  Eigen::Matrix<double, 7, K> dx = Eigen::Matrix<double, 7, K>::Zero();
-  for (const auto& [r, c] : f.force_nonzeros) dx.row(r) += f.force_jacobian(r, c) * x.row(c);
-  Eigen::Matrix<double, 7, K> jx = f.inverse_mass.lazyProduct(dx);
-  jx.noalias() += f.inverse_mass_rate.lazyProduct(x.template middleRows<4>(StateIndex::kDl));
-  Eigen::Matrix<double, 11, K> y;
-  y.template topRows<7>() = x.template middleRows<7>(StateIndex::kZDot) + f.dt * jx;
-  // dl_dot rows: J_c over the rows of z_dot- (just computed) and of dl- = dl + dt dl_dot.
-  for (int i = 0; i < 4; ++i) {
-    auto row = y.row(7 + i);
-    row.setZero();
+void apply_velocity_rows(const TimeUpdateFactors& f, const Eigen::Matrix<double, K, kN>& x,
+                         Eigen::Matrix<double, K, kD>* z) {
+  constexpr int C = K % 10 == 0 ? 10 : K % 12 == 0 ? 12 : K % 8 == 0 ? 8 : K % 2 == 0 ? 2 : 1;
+  using Chunk = Eigen::Matrix<double, C, 1>;
+  const double dt = f.dt;
+  Eigen::Matrix<double, K, 7> xd;  // X D^T
+  for (int i0 = 0; i0 < K; i0 += C) {
+    auto chunk = [i0](auto&& column) { return column.template segment<C>(i0); };
     for (int j = 0; j < 7; ++j) {
-      const double g = f.strut_rate_jacobian(i, StateIndex::kZDot + j);
-      if (g != 0.0) row += g * y.row(j);
+      Chunk acc = Chunk::Zero();
+      for (int e = f.force.begin[j]; e < f.force.begin[j + 1]; ++e)
+        acc += f.force.value[e] * chunk(x.col(f.force.col[e]));
+      chunk(xd.col(j)) = acc;
     }
-    const double g = f.strut_rate_jacobian(i, StateIndex::kDl + i);
-    if (g != 0.0)
-      row += g * (x.row(StateIndex::kDl + i) + f.dt * x.row(StateIndex::kDlDot + i));
+    // z_dot rows, I + dt (M^-1 D + C): Z_zdot = X_zdot + dt ((X D^T) M^-T + X_dl C^T).
+    for (int r = 0; r < 7; ++r) {
+      Chunk acc = Chunk::Zero();
+      for (int j = 0; j < 7; ++j) acc += f.dynamics.inverse_mass(r, j) * chunk(xd.col(j));
+      for (int e = f.inverse_mass_rate.begin[r]; e < f.inverse_mass_rate.begin[r + 1]; ++e)
+        acc += f.inverse_mass_rate.value[e] * chunk(x.col(StateIndex::kDl + f.inverse_mass_rate.col[e]));
+      chunk(z->col(r)) = chunk(x.col(StateIndex::kZDot + r)) + dt * acc;
+    }
+    // dl_dot rows: J_c over the rows of the intermediate state x- at which f_c is evaluated:
+    // z_dot- (the rows just formed), the rates dl_dot and zr_dot (identity rows) and the
+    // positions (rows [dt I, I]). f_c (eqs. 43-47) uses z_dot- and dl- only.
+    for (int i = 0; i < 4; ++i) {
+      Chunk acc = Chunk::Zero();
+      for (int e = f.strut_rate.begin[i]; e < f.strut_rate.begin[i + 1]; ++e) {
+        const int c = f.strut_rate.col[e];
+        const double g = f.strut_rate.value[e];
+        if (c < 7)
+          acc += g * chunk(z->col(c));
+        else if (c < kV)
+          acc += g * chunk(x.col(c));
+        else
+          acc += g * (chunk(x.col(c)) + dt * chunk(x.col(c - kV)));
+      }
+      chunk(z->col(7 + i)) = acc;
+    }
   }
-  return y;
 }
 
 }  // namespace
 
-StateMat propagate_covariance(const TimeUpdateFactors& f, const StateMat& p) {
-  constexpr int kV = 15, kD = 11;
+void propagate_covariance(const TimeUpdateFactors& f, StateMat* p, const StateMat* q) {
   const double dt = f.dt;
-  const Eigen::Matrix<double, kN, kV> w = dt * p.leftCols<kV>() + p.rightCols<kV>();
-  const Eigen::Matrix<double, kD, kN> bp = apply_velocity_rows<kN>(f, p);
-  const Eigen::Matrix<double, kN, kD> bp_t = bp.transpose();
-  const Eigen::Matrix<double, kD, kD> bpb = apply_velocity_rows<kD>(f, bp_t).transpose();
-  const Eigen::Matrix<double, kD, kV> bw = apply_velocity_rows<kV>(f, w);
-  const Eigen::Matrix<double, kV, kV> cw = dt * w.topRows<kV>() + w.bottomRows<kV>();
-  auto d = [](int r) { return r < kD ? r : r - 8; };
-  StateMat out;
-  for (int r = 0; r < kV; ++r) {
-    for (int c = 0; c < kV; ++c) out(r, c) = bpb(d(r), d(c));
-    out.block<1, kV>(r, kV) = bw.row(d(r));
+  // With the position rows C = [dt I, I]:
+  //   A P A^T = [B P B^T (rows/columns mapped by distinct_row), B P C^T; C P B^T, C P C^T].
+  // T = P B^T = (B P)^T (P symmetric), 30 x 11.
+  Eigen::Matrix<double, kN, kD> t;
+  apply_velocity_rows<kN>(f, *p, &t);
+  // B P B^T = B T = (T^T B^T)^T, 11 x 11 (T^T padded with a row of zeros to 12 rows), its lower
+  // triangle mirrored.
+  Eigen::Matrix<double, kD + 1, kN> t_t;
+  t_t.topRows<kD>() = t.transpose();
+  t_t.row(kD).setZero();
+  Eigen::Matrix<double, kD + 1, kD> bpb;
+  apply_velocity_rows<kD + 1>(f, t_t, &bpb);
+  for (int c = 1; c < kD; ++c)
+    for (int r = 0; r < c; ++r) bpb(r, c) = bpb(c, r);
+  // C P B^T = dt T_velocity + T_position, 15 x 11.
+  const Eigen::Matrix<double, kV, kD> cpb = dt * t.topRows<kV>() + t.bottomRows<kV>();
+  // C P C^T = dt (dt P_vv + P_pv) + (dt P_vp + P_pp), 15 x 15 (its lower triangle is used).
+  const Eigen::Matrix<double, kN, kV> w = dt * p->leftCols<kV>() + p->rightCols<kV>();
+  // The lower triangle (with some of the upper one), then + Q, then the lower one mirrored.
+  StateMat& out = *p;
+  out.bottomRightCorner<kV, kV>() = dt * w.topRows<kV>() + w.bottomRows<kV>();
+  for (int c = 0; c < kV; ++c) {
+    const int dc = distinct_row(c);
+    out.block<kD, 1>(0, c) = bpb.block<kD, 1>(0, dc);
+    out.block<kV - kD, 1>(kD, c) = bpb.block<kV - kD, 1>(StateIndex::kWheel, dc);
+    out.block<kV, 1>(kV, c) = cpb.col(dc);
   }
-  out.block<kV, kV>(kV, 0) = out.block<kV, kV>(0, kV).transpose();
-  out.block<kV, kV>(kV, kV) = cw;
+  if (q) out += *q;
+  for (int c = 1; c < kN; ++c)
+    for (int r = 0; r < c; ++r) out(r, c) = out(c, r);
+}
+
+StateMat propagate_covariance(const TimeUpdateFactors& f, const StateMat& p) {
+  StateMat out = p;
+  propagate_covariance(f, &out);
   return out;
 }
 
@@ -171,17 +230,21 @@ std::string EkfSettings::validate() const {
 }
 
 Ekf::Ekf(const reduced::ReducedModel& model, EkfSettings settings)
-    : model_(model), s_(std::move(settings)), x_(s_.initial_state), p_(s_.initial_covariance) {}
+    : model_(model),
+      s_(std::move(settings)),
+      q_(0.5 * (s_.process_noise + s_.process_noise.transpose())),
+      x_(s_.initial_state),
+      p_(0.5 * (s_.initial_covariance + s_.initial_covariance.transpose())) {}
 
 bool Ekf::predict() {
-  TimeUpdateFactors factors;
-  x_ = propagate(model_, x_, s_.time_step, nullptr, &factors);
-  p_ = propagate_covariance(factors, p_) + s_.process_noise;  // eq. 49
+  x_ = propagate(model_, x_, s_.time_step, nullptr, &factors_);
+  propagate_covariance(factors_, &p_, &q_);  // A P A^T + Q (eq. 49), exactly symmetric
   time_ += s_.time_step;
-  if (!x_.allFinite() || !p_.allFinite()) {
+  const bool state_finite = kalman_detail::all_finite(x_);
+  if (!state_finite || !kalman_detail::all_finite(p_)) {
     char b[120];
     std::snprintf(b, sizeof b, "non-finite %s after the time update at t = %.4f s",
-                  x_.allFinite() ? "covariance" : "state", time_);
+                  state_finite ? "covariance" : "state", time_);
     error_ = b;
     return false;
   }

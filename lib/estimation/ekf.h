@@ -6,11 +6,13 @@
 //   P- = A P A^T + Q,  A = df/dx exact                                  (eqs. 48-49)
 // Measurement update every `update_every` time updates (250 Hz) with a MeasurementSet:
 //   K = P- H^T S^-1, S = H P- H^T + R;  x = x- + K (y - h(x-))          (eqs. 50-51)
-//   P = (I - K H) P- (I - K H)^T + K R K^T  (Joseph form, then symmetrised)  (eq. 52)
+//   P = (I - K H) P- (I - K H)^T + K R K^T  (Joseph form)               (eq. 52)
+// P stays exactly symmetric: both covariance updates form its lower triangle and mirror it.
 // Every update checks that P is finite and positive definite (Cholesky); if not the filter stops
 // with a diagnostic (time, which check, smallest diagonal entry) instead of going on silently.
 #pragma once
 
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,21 +27,57 @@ namespace ridesense::estimation {
 
 using StateMat = Eigen::Matrix<double, reduced::kStateSize, reduced::kStateSize>;
 
-/// The factors of the distinct rows of A (see propagate_covariance): z_dot rows
-/// I + dt (M^-1 D + C), D the sparse force Jacobian, C the inverse-mass rates in the dl columns;
-/// dl_dot rows J_c applied to the rows of z_dot- and dl-.
-struct TimeUpdateFactors {
-  double dt = 0;
-  reduced::Mat7 inverse_mass = reduced::Mat7::Zero();
-  std::vector<std::pair<int, int>> force_nonzeros;  ///< (row, column) of D's non-zeros
-  Eigen::Matrix<double, 7, reduced::kStateSize> force_jacobian;
-  Eigen::Matrix<double, 7, 4> inverse_mass_rate;
-  Eigen::Matrix<double, 4, reduced::kStateSize> strut_rate_jacobian;  ///< J_c at x-
+/// The non-zero entries of a small Rows x Cols matrix, row by row: row r holds the entries
+/// [begin[r], begin[r + 1]) of col and value, in increasing column. Fixed storage: nothing is
+/// allocated in the filter's loop.
+template <int Rows, int Cols>
+struct SparseRows {
+  std::array<int, Rows + 1> begin{};
+  std::array<int, Rows * Cols> col;
+  std::array<double, Rows * Cols> value;
+
+  template <class Derived>
+  void assign(const Eigen::MatrixBase<Derived>& m) {
+    static_assert(Derived::RowsAtCompileTime == Rows && Derived::ColsAtCompileTime == Cols,
+                  "SparseRows: size mismatch");
+    int n = 0;
+    for (int r = 0; r < Rows; ++r) {
+      begin[r] = n;
+      for (int c = 0; c < Cols; ++c) {  // written always, kept if non-zero (no branch)
+        col[n] = c;
+        value[n] = m(r, c);
+        n += m(r, c) != 0.0;
+      }
+    }
+    begin[Rows] = n;
+  }
+  int nonzeros() const { return begin[Rows]; }
 };
 
-/// A P A^T from the factors of A, with the same structure as below but the z_dot rows applied
-/// as I + dt (M^-1 (D X) + C X_dl): about half the work again. Equal to the dense product to
-/// round-off (ekf_test).
+/// The factors of the distinct rows of A (see propagate_covariance), filled by propagate():
+/// z_dot rows I + dt (M^-1 D + C), D = dQ/dx the sparse force Jacobian (7 x 30, about 48
+/// non-zeros), M^-1 the 7 x 7 inverse mass, C the 7 x 4 inverse-mass rates in the dl columns;
+/// dl_dot rows J_c = d f_c / d x- applied to the rows of the intermediate state x- (z_dot-,
+/// dl-). Dense factors in `dynamics` and `strut`, the non-zeros of the sparse ones (D, C, J_c)
+/// in the lists (M^-1 is dense). Reusing one object across steps allocates and zeroes nothing.
+struct TimeUpdateFactors {
+  double dt = 0;                        ///< [s]
+  reduced::ModelDerivatives dynamics;   ///< f_mb at x: inverse_mass, force_jacobian, inverse_mass_rate
+  reduced::ModelDerivatives strut;      ///< f_c at x-: dl_dot_jacobian (J_c, 4 x 30)
+  SparseRows<7, reduced::kStateSize> force;     ///< non-zeros of D
+  SparseRows<7, 4> inverse_mass_rate;            ///< of C (column i: strut length dl_i)
+  SparseRows<4, reduced::kStateSize> strut_rate;  ///< of J_c
+};
+
+/// P <- A P A^T (+ Q if given; eq. 49) from the factors of A, P and Q symmetric (30 x 30). The
+/// structure of A: its 15 position rows are [dt I, I], its four zr_dot rows repeat the wheel rows
+/// of z_dot-, so only the 11 rows B (z_dot, dl_dot) are distinct; B is applied through its
+/// sparse factors to the columns of P (P B^T = (B P)^T) and then of (P B^T)^T. The lower
+/// triangle is mirrored onto the upper one: the result is exactly symmetric. Equal to the dense
+/// product to round-off (ekf_test, covariance_update_test). About 6k multiply-adds (140 per
+/// column of P and of (P B^T)^T) instead of 54k for the dense product.
+void propagate_covariance(const TimeUpdateFactors& factors, StateMat* p, const StateMat* q = nullptr);
+/// The same, A P A^T returned.
 StateMat propagate_covariance(const TimeUpdateFactors& factors, const StateMat& p);
 
 /// A P A^T for the A of propagate(), using its structure: the position rows are [dt I, I], the
@@ -47,7 +85,8 @@ StateMat propagate_covariance(const TimeUpdateFactors& factors, const StateMat& 
 /// third of the work of the dense product (checked against it in ekf_test).
 StateMat propagate_covariance(const StateMat& a, const StateMat& p, double dt);
 
-/// One forward-Euler time update x+ = f(x) (eqs. 54-57) and, if `jacobian`, A = df/dx.
+/// One forward-Euler time update x+ = f(x) (eqs. 54-57), dt [s]; if `jacobian`, A = df/dx
+/// (30 x 30, dense); if `factors`, the factors of A's distinct rows (propagate_covariance).
 reduced::StateVec propagate(const reduced::ReducedModel& model, const reduced::StateVec& x,
                             double dt, StateMat* jacobian = nullptr,
                             TimeUpdateFactors* factors = nullptr);
@@ -58,9 +97,9 @@ struct EkfSettings {
   double gravity = 9.81;     ///< [m/s^2]
   MeasurementSet measurements;
   MeasVec noise_variance;    ///< diagonal of R, one entry per measurement row
-  StateMat process_noise = StateMat::Zero();     ///< Q
+  StateMat process_noise = StateMat::Zero();     ///< Q (the filter uses (Q + Q^T) / 2)
   reduced::StateVec initial_state = reduced::StateVec::Zero();
-  StateMat initial_covariance = StateMat::Identity() * 1e-6;
+  StateMat initial_covariance = StateMat::Identity() * 1e-6;  ///< P0 (used as (P0 + P0^T) / 2)
 
   std::string validate() const;  ///< empty if valid, else a one-line reason
 };
@@ -92,8 +131,10 @@ class Ekf {
  private:
   const reduced::ReducedModel& model_;
   EkfSettings s_;
+  StateMat q_;  ///< (Q + Q^T) / 2: P stays exactly symmetric
   reduced::StateVec x_;
-  StateMat p_;
+  StateMat p_;  ///< exactly symmetric
+  TimeUpdateFactors factors_;  ///< workspace of predict()
   double time_ = 0;
   std::string error_;
 };

@@ -1,14 +1,37 @@
 #include "estimation/filter_run.h"
 
+#include <algorithm>
+
 namespace ridesense::estimation {
 
 FilterOutput run_filter(const reduced::ReducedModel& model, const EkfSettings& settings,
                         const std::vector<MeasVec>& measurements, long steps) {
   FilterOutput out;
+  run_filter(model, settings, measurements, steps, &out);
+  return out;
+}
+
+void run_filter(const reduced::ReducedModel& model, const EkfSettings& settings,
+                const std::vector<MeasVec>& measurements, long steps, FilterOutput* output) {
+  FilterOutput& out = *output;
+  out.ok = true;
+  out.error.clear();
+  out.time.clear();
+  out.state.clear();
+  out.variance.clear();
+  out.update_time.clear();
+  out.innovation.clear();
+  out.innovation_variance.clear();
+  out.nis.clear();
   Ekf ekf(model, settings);
   out.time.reserve(steps + 1);
   out.state.reserve(steps + 1);
   out.variance.reserve(steps + 1);
+  const std::size_t updates = static_cast<std::size_t>(std::max(0L, steps) / std::max(1, settings.update_every)) + 1;
+  out.update_time.reserve(updates);
+  out.innovation.reserve(updates);
+  out.innovation_variance.reserve(updates);
+  out.nis.reserve(updates);
   auto record = [&]() {
     out.time.push_back(ekf.time());
     out.state.push_back(ekf.state());
@@ -19,7 +42,7 @@ FilterOutput run_filter(const reduced::ReducedModel& model, const EkfSettings& s
     if (!ekf.predict()) {
       out.ok = false;
       out.error = ekf.error();
-      return out;
+      return;
     }
     if (n % settings.update_every == 0) {
       const std::size_t k = static_cast<std::size_t>(n / settings.update_every);
@@ -28,7 +51,7 @@ FilterOutput run_filter(const reduced::ReducedModel& model, const EkfSettings& s
       if (!r.ok) {
         out.ok = false;
         out.error = r.error;
-        return out;
+        return;
       }
       out.update_time.push_back(ekf.time());
       out.innovation.push_back(r.innovation);
@@ -37,7 +60,6 @@ FilterOutput run_filter(const reduced::ReducedModel& model, const EkfSettings& s
     }
     record();
   }
-  return out;
 }
 
 }  // namespace ridesense::estimation

@@ -24,4 +24,11 @@ struct FilterOutput {
 FilterOutput run_filter(const reduced::ReducedModel& model, const EkfSettings& settings,
                         const std::vector<MeasVec>& measurements, long steps);
 
+/// The same into `out`, whose previous contents are replaced but whose vectors keep their
+/// capacity: a worker that filters run after run with one FilterOutput writes into memory it
+/// has already touched (a fresh 5 s run's 2.7 MB of output otherwise costs ~700 page faults,
+/// about 30 % of its time; docs/performance.md). Same results as the function above, bit for bit.
+void run_filter(const reduced::ReducedModel& model, const EkfSettings& settings,
+                const std::vector<MeasVec>& measurements, long steps, FilterOutput* out);
+
 }  // namespace ridesense::estimation

@@ -97,6 +97,7 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
   std::mutex mutex;
   int finished = 0;
   auto worker = [&]() {
+    estimation::FilterOutput out;  // reused run after run: its memory is touched once
     for (std::size_t f = next++; f < options.inputs.size(); f = next++) {
       const std::string& path = options.inputs[f];
       try {
@@ -137,8 +138,7 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
               ekf_settings(model, tuned, *estimators[e], ref.gravity, options.noise);
           const auto ys = measurement_vectors(settings.measurements, ref, model, options.noise);
           const auto t1 = std::chrono::steady_clock::now();
-          const estimation::FilterOutput out =
-              estimation::run_filter(model, settings, ys, static_cast<long>(truth.size()) - 1);
+          estimation::run_filter(model, settings, ys, static_cast<long>(truth.size()) - 1, &out);
           run.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
           run.duration = out.time.empty() ? 0.0 : out.time.back() - out.time.front();
           if (!out.ok) {

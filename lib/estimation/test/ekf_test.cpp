@@ -5,10 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "estimation/kalman_update.h"
-#include "io/config_loader.h"
 #include "math/random.h"
-#include "multibody/vehicle_model.h"
-#include "reduced/fit.h"
+#include "paper_model.h"
 
 namespace ridesense::estimation {
 namespace {
@@ -89,16 +87,10 @@ TEST(KalmanUpdate, LinearGaussianFilterIsConsistent) {
 class EkfModelTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const auto vehicle = io::load_vehicle(std::string(RIDESENSE_SOURCE_DIR) + "/configs/vehicle.yaml");
-    const multibody::VehicleModel mb(vehicle.parameters);
-    model_ = new reduced::ReducedModel(reduced::fit_reduced_model(mb).parameters);
+    model_ = new reduced::ReducedModel(test_support::fit_paper_reduced_model());
   }
   static void TearDownTestSuite() { delete model_; }
-  static StateVec moving_state() {
-    StateVec x = model_->static_state();
-    for (int k = 0; k < reduced::kStateSize; ++k) x[k] += 0.002 * std::sin(0.9 * k + 0.2);
-    return x;
-  }
+  static StateVec moving_state() { return test_support::moving_state_of(*model_); }
   static reduced::ReducedModel* model_;
 };
 reduced::ReducedModel* EkfModelTest::model_ = nullptr;
@@ -161,8 +153,8 @@ TEST_F(EkfModelTest, StructuredCovariancePropagationEqualsTheDenseProduct) {
   TimeUpdateFactors factors;
   const StateVec next = propagate(*model_, moving_state(), 1e-3, nullptr, &factors);
   EXPECT_EQ(next, propagate(*model_, moving_state(), 1e-3));
-  EXPECT_GT(factors.force_nonzeros.size(), 20u);
-  EXPECT_LT(factors.force_nonzeros.size(), 60u);  // the sparsity the fast path relies on
+  EXPECT_GT(factors.force.nonzeros(), 20);
+  EXPECT_LT(factors.force.nonzeros(), 60);  // the sparsity the fast path relies on
   EXPECT_LT((propagate_covariance(factors, p) - dense).cwiseAbs().maxCoeff(), 1e-10 * dense.cwiseAbs().maxCoeff());
 }
 

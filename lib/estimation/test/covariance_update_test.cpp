@@ -1,0 +1,265 @@
+// The fast covariance updates against the plain dense formulas:
+//   measurement update  P+ = (I - K H) P (I - K H)^T + K R K^T,  K = P H^T (H P H^T + R)^-1
+//                       (and for an arbitrary K: the Joseph form itself)
+//   time update         P- = A P A^T + Q
+// on random symmetric positive definite P, to 1e-12 relative; P stays exactly symmetric; the
+// small Cholesky kernel against Eigen's; the filter is bit-for-bit deterministic.
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "estimation/ekf.h"
+#include "estimation/kalman_update.h"
+#include "math/random.h"
+#include "paper_model.h"
+
+namespace ridesense::estimation {
+namespace {
+
+using reduced::StateVec;
+
+/// B B^T / n + I, B with standard normal entries: symmetric positive definite, exactly
+/// symmetric (the lower triangle mirrored).
+template <int N>
+Eigen::Matrix<double, N, N> random_spd(math::NormalStream& rng, double scale = 1.0) {
+  Eigen::Matrix<double, N, N> b;
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) b(i, j) = rng.normal();
+  Eigen::Matrix<double, N, N> p = scale * (b * b.transpose() / N + Eigen::Matrix<double, N, N>::Identity());
+  for (int j = 1; j < N; ++j)
+    for (int i = 0; i < j; ++i) p(i, j) = p(j, i);
+  return p;
+}
+
+/// An H like the estimator's: rows cycling through dense (a row of d f_mb / dx), selection (a
+/// dummy or a gyroscope) and sparse (a constraint: 1 and a few gradient entries).
+template <int N>
+typename KalmanUpdate<N>::HMat random_h(math::NormalStream& rng, int m) {
+  typename KalmanUpdate<N>::HMat h = KalmanUpdate<N>::HMat::Zero(m, N);
+  for (int i = 0; i < m; ++i) {
+    const int kind = i % 3;
+    if (kind == 0) {
+      for (int j = 0; j < N; ++j) h(i, j) = rng.normal();
+    } else if (kind == 1) {
+      h(i, (7 * i + 3) % N) = 1.0;
+    } else {
+      h(i, (5 * i + 1) % N) = 1.0;
+      for (int k = 1; k <= 4; ++k) h(i, (5 * i + 1 + 3 * k) % N) = rng.normal();
+    }
+  }
+  return h;
+}
+
+double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
+
+template <int N>
+void expect_update_equals_dense_formula(int m, unsigned seed) {
+  math::NormalStream rng(seed);
+  using KU = KalmanUpdate<N>;
+  const Eigen::Matrix<double, N, N> p0 = random_spd<N>(rng);
+  const typename KU::HMat h = random_h<N>(rng, m);
+  typename KU::MVec r(m), y(m), hx(m);
+  for (int i = 0; i < m; ++i) {
+    r[i] = 0.1 + std::abs(rng.normal());
+    y[i] = rng.normal();
+    hx[i] = rng.normal();
+  }
+  Eigen::Matrix<double, N, 1> x0;
+  for (int i = 0; i < N; ++i) x0[i] = rng.normal();
+  // Plain dense formulas (eqs. 50-52).
+  const Eigen::MatrixXd hd = h, pd = p0, rd = r.asDiagonal();
+  const Eigen::MatrixXd s = hd * pd * hd.transpose() + rd;
+  const Eigen::MatrixXd k = pd * hd.transpose() * s.inverse();
+  const Eigen::VectorXd nu = y - hx;
+  const Eigen::VectorXd x_ref = x0 + k * nu;
+  const Eigen::MatrixXd i_kh = Eigen::MatrixXd::Identity(N, N) - k * hd;
+  const Eigen::MatrixXd p_ref = i_kh * pd * i_kh.transpose() + k * rd * k.transpose();
+  const double nis_ref = nu.dot(s.inverse() * nu);
+
+  Eigen::Matrix<double, N, 1> x = x0;
+  Eigen::Matrix<double, N, N> p = p0;
+  KU update;
+  ASSERT_TRUE(update.apply(&x, &p, y, hx, h, r)) << update.error;
+  EXPECT_LT(max_abs(p - p_ref), 1e-12 * max_abs(p_ref)) << "N " << N << " m " << m;
+  EXPECT_LT(max_abs(x - x_ref), 1e-12 * max_abs(x_ref)) << "N " << N << " m " << m;
+  EXPECT_LT(max_abs(update.innovation_variance - s.diagonal()), 1e-12 * max_abs(s));
+  EXPECT_NEAR(update.nis, nis_ref, 1e-12 * nis_ref);
+  EXPECT_EQ(update.innovation, nu);
+  EXPECT_TRUE(p == p.transpose()) << "P not exactly symmetric";
+}
+
+TEST(CovarianceUpdate, JosephUpdateEqualsTheDenseFormula) {
+  // The estimator's sizes (30 states, 13 and 17 rows), and odd ones for every edge of the
+  // two-column, six-row blocking.
+  expect_update_equals_dense_formula<30>(13, 1);
+  expect_update_equals_dense_formula<30>(17, 2);
+  expect_update_equals_dense_formula<30>(20, 3);
+  expect_update_equals_dense_formula<30>(1, 4);
+  expect_update_equals_dense_formula<7>(5, 5);
+  expect_update_equals_dense_formula<7>(6, 6);
+  expect_update_equals_dense_formula<13>(4, 7);
+  expect_update_equals_dense_formula<2>(1, 8);
+}
+
+TEST(CovarianceUpdate, JosephFormHoldsForAnyGain) {
+  // joseph_update with a gain that is not the optimal one (where the dropped-term forms of the
+  // update would differ from the Joseph form at first order).
+  math::NormalStream rng(31);
+  constexpr int N = 30;
+  using KU = KalmanUpdate<N>;
+  for (int m : {13, 17, 5}) {
+    const Eigen::Matrix<double, N, N> p0 = random_spd<N>(rng);
+    const typename KU::HMat h = random_h<N>(rng, m);
+    Eigen::VectorXd r(m);
+    for (int i = 0; i < m; ++i) r[i] = 0.1 + std::abs(rng.normal());
+    const Eigen::MatrixXd hd = h, pd = p0, rd = r.asDiagonal();
+    Eigen::MatrixXd k(N, m);
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < m; ++j) k(i, j) = 0.3 * rng.normal();
+    const Eigen::MatrixXd i_kh = Eigen::MatrixXd::Identity(N, N) - k * hd;
+    const Eigen::MatrixXd p_ref = i_kh * pd * i_kh.transpose() + k * rd * k.transpose();
+    typename KU::MMat s = hd * pd * hd.transpose() + rd;
+    s = (0.5 * (s + s.transpose())).eval();
+    typename KU::Wide ke(N, 2 * m), uk(N, 2 * m);
+    ke.leftCols(m) = k;
+    uk.leftCols(m) = pd * hd.transpose();
+    Eigen::Matrix<double, N, N> p = p0;
+    kalman_detail::joseph_update(&p, &ke, &uk, s);
+    EXPECT_LT(max_abs(p - p_ref), 1e-12 * max_abs(p_ref)) << "m " << m;
+    EXPECT_TRUE(p == p.transpose());
+  }
+}
+
+TEST(CovarianceUpdate, RepeatedUpdatesStayEqualToTheDenseFormula) {
+  // Ten updates in a row (P shrinking, its entries spreading over decades) against the dense
+  // formula applied to the same sequence.
+  math::NormalStream rng(21);
+  constexpr int N = 30;
+  using KU = KalmanUpdate<N>;
+  Eigen::Matrix<double, N, N> p = random_spd<N>(rng, 1e-2);
+  Eigen::MatrixXd p_ref = p;
+  Eigen::Matrix<double, N, 1> x = Eigen::Matrix<double, N, 1>::Zero();
+  for (int step = 0; step < 10; ++step) {
+    const int m = 17;
+    const typename KU::HMat h = random_h<N>(rng, m);
+    typename KU::MVec r(m), y(m), hx(m);
+    for (int i = 0; i < m; ++i) {
+      r[i] = 1e-4 * (0.1 + std::abs(rng.normal()));
+      y[i] = hx[i] = 0.0;
+    }
+    const Eigen::MatrixXd hd = h, rd = r.asDiagonal();
+    const Eigen::MatrixXd s = hd * p_ref * hd.transpose() + rd;
+    const Eigen::MatrixXd k = p_ref * hd.transpose() * s.inverse();
+    const Eigen::MatrixXd i_kh = Eigen::MatrixXd::Identity(N, N) - k * hd;
+    p_ref = i_kh * p_ref * i_kh.transpose() + k * rd * k.transpose();
+    p_ref = (0.5 * (p_ref + p_ref.transpose())).eval();
+    KU update;
+    ASSERT_TRUE(update.apply(&x, &p, y, hx, h, r)) << update.error;
+    EXPECT_LT(max_abs(p - p_ref), 1e-12 * max_abs(p_ref)) << "step " << step;
+    EXPECT_TRUE(p == p.transpose());
+  }
+}
+
+TEST(CovarianceUpdate, CholeskyKernelEqualsEigensAndRefusesIndefiniteMatrices) {
+  math::NormalStream rng(5);
+  constexpr int N = 30;
+  const Eigen::Matrix<double, N, N> a = random_spd<N>(rng);
+  for (int n : {1, 2, 3, 6, 7, 13, 17, 30}) {
+    Eigen::MatrixXd sub = a.topLeftCorner(n, n);
+    const Eigen::MatrixXd l_ref = Eigen::LLT<Eigen::MatrixXd>(sub).matrixL();
+    Eigen::Matrix<double, N, N> f = a;
+    ASSERT_TRUE(kalman_detail::cholesky_lower_in_place(f, n)) << n;
+    const Eigen::MatrixXd l = f.topLeftCorner(n, n).triangularView<Eigen::Lower>();
+    EXPECT_LT(max_abs(l - l_ref), 1e-13 * max_abs(l_ref)) << n;
+  }
+  // Indefinite: one eigenvalue moved below zero.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> eig(a);
+  Eigen::Matrix<double, N, 1> values = eig.eigenvalues();
+  values[7] = -1e-6 * values.maxCoeff();
+  Eigen::Matrix<double, N, N> indefinite =
+      eig.eigenvectors() * values.asDiagonal() * eig.eigenvectors().transpose();
+  EXPECT_FALSE(kalman_detail::cholesky_lower_in_place(indefinite, N));
+  Eigen::Matrix<double, N, N> not_finite = a;
+  not_finite(20, 20) = std::nan("");
+  EXPECT_FALSE(kalman_detail::cholesky_lower_in_place(not_finite, N));
+  EXPECT_TRUE(kalman_detail::all_finite(a));
+  EXPECT_FALSE(kalman_detail::all_finite(not_finite));
+  not_finite(20, 20) = -INFINITY;
+  EXPECT_FALSE(kalman_detail::all_finite(not_finite));
+}
+
+class CovarianceModelTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    model_ = new reduced::ReducedModel(test_support::fit_paper_reduced_model());
+  }
+  static void TearDownTestSuite() { delete model_; }
+  static StateVec moving_state() { return test_support::moving_state_of(*model_); }
+  static EkfSettings settings(int estimator) {
+    EkfSettings s;
+    s.measurements = estimator_measurements(estimator);
+    s.noise_variance = MeasVec::Constant(s.measurements.size(), 1e-4);
+    s.initial_state = model_->static_state();
+    s.process_noise = StateMat::Identity() * 1e-8;
+    return s;
+  }
+  static reduced::ReducedModel* model_;
+};
+reduced::ReducedModel* CovarianceModelTest::model_ = nullptr;
+
+TEST_F(CovarianceModelTest, TimeUpdateEqualsTheDenseFormula) {
+  math::NormalStream rng(17);
+  StateMat a;
+  TimeUpdateFactors factors;
+  const StateVec x = moving_state();
+  propagate(*model_, x, 1e-3, &a);
+  propagate(*model_, x, 1e-3, nullptr, &factors);
+  for (int trial = 0; trial < 3; ++trial) {
+    // Scales like the filter's: rates (rows 0..14) larger than positions.
+    StateMat p = random_spd<reduced::kStateSize>(rng);
+    StateVec scale;
+    for (int k = 0; k < reduced::kStateSize; ++k) scale[k] = k < 15 ? 1.0 : 1e-2;
+    p = (scale.asDiagonal() * p * scale.asDiagonal()).eval();
+    const StateMat q = random_spd<reduced::kStateSize>(rng, 1e-6);
+    const StateMat dense = a * p * a.transpose();
+    const StateMat fast = propagate_covariance(factors, p);
+    EXPECT_LT((fast - dense).cwiseAbs().maxCoeff(), 1e-12 * dense.cwiseAbs().maxCoeff());
+    EXPECT_TRUE(fast == fast.transpose());
+    StateMat with_q = p;
+    propagate_covariance(factors, &with_q, &q);
+    const StateMat dense_q = dense + q;
+    EXPECT_LT((with_q - dense_q).cwiseAbs().maxCoeff(), 1e-12 * dense_q.cwiseAbs().maxCoeff());
+    EXPECT_TRUE(with_q == with_q.transpose());
+  }
+  // A reused factors object gives the same bits as a fresh one.
+  TimeUpdateFactors fresh;
+  propagate(*model_, moving_state(), 1e-3, nullptr, &fresh);
+  propagate(*model_, model_->static_state(), 1e-3, nullptr, &factors);
+  propagate(*model_, moving_state(), 1e-3, nullptr, &factors);
+  const StateMat p = random_spd<reduced::kStateSize>(rng);
+  EXPECT_TRUE(propagate_covariance(factors, p) == propagate_covariance(fresh, p));
+}
+
+TEST_F(CovarianceModelTest, TheFilterIsDeterministicAndKeepsPExactlySymmetric) {
+  for (int estimator : {1, 2}) {
+    const EkfSettings s = settings(estimator);
+    Ekf first(*model_, s), second(*model_, s);
+    MeasVec y;
+    for (int n = 1; n <= 400; ++n) {
+      ASSERT_TRUE(first.predict());
+      ASSERT_TRUE(second.predict());
+      if (n % 4 == 0) {
+        measure(*model_, s.measurements, 9.81, moving_state(), &y, nullptr);
+        ASSERT_TRUE(first.update(y).ok);
+        ASSERT_TRUE(second.update(y).ok);
+      }
+      ASSERT_TRUE(first.covariance() == first.covariance().transpose()) << "step " << n;
+    }
+    EXPECT_TRUE(first.state() == second.state());
+    EXPECT_TRUE(first.covariance() == second.covariance());
+  }
+}
+
+}  // namespace
+}  // namespace ridesense::estimation

@@ -10,8 +10,13 @@ endif()
 set(ridesense_cli_tests
   help
   bad_inputs
+  catalogue
   generate_smoke
   interrupt
+  ekf_interrupt
+  determinism
+  solver_fault
+  concurrent_generate
   static_kinematics
   perturb
   plot

@@ -389,12 +389,31 @@ void read_matrix(const MapReader& doc, const RunDefaults& defaults, double wheel
   for (double h : heights) check_id_resolution(h, 0.01, matrix->location("height_m"));
   for (double l : lengths) check_id_resolution(l, 0.01, matrix->location("length_m"));
 
+  // The size before the expansion: a few KB of lists could otherwise ask for billions of runs
+  // (found by fuzzing; lib/io/test/fuzz_regression_test.cpp).
+  const std::size_t sizes[] = {shapes.size(), speeds.size(), heights.size(), lengths.size(),
+                               sides.size()};
+  std::size_t count = 1;
+  bool too_many = false;
+  for (const std::size_t n : sizes) {
+    too_many = too_many || n > kMaxScenarioRuns || count * n > kMaxScenarioRuns;
+    if (!too_many) count *= n;
+  }
+  if (too_many) {
+    matrix->location().fail(
+        "too many runs",
+        std::to_string(sizes[0]) + " shapes x " + std::to_string(sizes[1]) + " speeds x " +
+            std::to_string(sizes[2]) + " heights x " + std::to_string(sizes[3]) + " lengths x " +
+            std::to_string(sizes[4]) + " sides",
+        "at most " + std::to_string(kMaxScenarioRuns) + " runs in one scenario file");
+  }
+
   // The matrix has no times of its own: they come from the defaults.
   const Timed obstacle_time = defaults.pick(*matrix, "obstacle_time_s", Bound::kNonNegative);
   const Timed duration = defaults.pick(*matrix, "duration_s", Bound::kPositive);
 
   // Cartesian product, outermost first: shape, speed, height, length, side.
-  int index = 0;
+  std::size_t index = 0;
   for (const std::string& shape : shapes) {
     for (double speed : speeds) {
       for (double height : heights) {
@@ -588,6 +607,12 @@ LoadedScenarios load_scenarios_from_string(const std::string& text, const std::s
   std::vector<PlacedRun> runs;
   read_matrix(doc, defaults, wheelbase_for_checks, runs);
   read_single_runs(doc, defaults, wheelbase_for_checks, runs);
+  if (runs.size() > kMaxScenarioRuns) {
+    doc.location().fail("too many runs",
+                        std::to_string(runs.size()) + " runs (matrix and runs together)",
+                        "at most " + std::to_string(kMaxScenarioRuns) +
+                            " runs in one scenario file");
+  }
 
   if (runs.empty()) {
     if (doc.has("runs")) {

@@ -10,6 +10,7 @@
 // math::stable_hash(text)) so that outputs can record which configuration made them.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,11 @@ inline constexpr int kConfigVersion = 1;
 
 /// Truth output rate of the reference simulation [Hz]: sensor rates must divide it.
 inline constexpr double kTruthRateHz = 1000.0;
+
+/// Most runs one scenario file may define (matrix and runs together; the paper's has 72): a few
+/// KB of matrix lists could otherwise ask for billions of runs. More is a ConfigError "too many
+/// runs", reported at the matrix before it is expanded.
+inline constexpr std::size_t kMaxScenarioRuns = 100000;
 
 struct LoadedVehicle {
   vehicle::VehicleParameters parameters;  ///< SI units, frame B (ISO 8855)

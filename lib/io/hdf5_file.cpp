@@ -9,14 +9,19 @@
 
 #include <fcntl.h>
 #include <hdf5.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <system_error>
@@ -285,6 +290,64 @@ hssize_t space_points(hid_t space, const Where& where) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Sizes read from a file are checked before anything is allocated for them: in a damaged file a
+// dataspace can claim 2^60 elements (found by fuzz_hdf5_reader; docs/testing.md, "Fuzzing").
+
+/// Largest table read_table reads into memory [bytes] (a 5 s run at 1 kHz is 0.3 MB a table).
+constexpr std::uint64_t kMaxTableBytes = std::uint64_t{1} << 31;
+/// Most strings one attribute or text dataset may hold, and most bytes of fixed-length strings.
+constexpr std::uint64_t kMaxStrings = std::uint64_t{1} << 20;
+constexpr std::uint64_t kMaxStringBytes = std::uint64_t{1} << 28;
+
+// a * b, or nothing if it overflows 64 bits.
+std::optional<std::uint64_t> checked_product(std::uint64_t a, std::uint64_t b) {
+  if (a != 0 && b > std::numeric_limits<std::uint64_t>::max() / a) return std::nullopt;
+  return a * b;
+}
+
+// The data of a table of `bytes` bytes must be stored in the file: without a compressing filter
+// the storage holds at least every byte (a damaged file can claim a shape far larger than the
+// file), with deflate at least 1/1100 of them (zlib's ratio is at most about 1032:1). Datasets in
+// external files or virtual datasets (other files) are refused: this reader reads one file.
+void check_table_storage(hid_t dataset, std::uint64_t bytes, const Where& where) {
+  Handle dcpl = checked(H5Dget_create_plist(dataset), H5Pclose, where,
+                        "cannot read the dataset creation properties");
+  const H5D_layout_t layout = H5Pget_layout(dcpl.get());
+  if (layout != H5D_COMPACT && layout != H5D_CONTIGUOUS && layout != H5D_CHUNKED) {
+    fail(where.file, where.object,
+         "storage layout " + std::to_string(static_cast<int>(layout)) +
+             " is not read (only compact, contiguous and chunked datasets of this file)");
+  }
+  const int external = H5Pget_external_count(dcpl.get());
+  if (external != 0) {
+    fail(where.file, where.object,
+         "data in " + std::to_string(external) + " external file(s) is not read");
+  }
+  std::uint64_t ratio = 1;
+  const int filters = H5Pget_nfilters(dcpl.get());
+  if (filters < 0) fail_hdf5(where.file, where.object, "cannot read the filters");
+  for (int i = 0; i < filters; ++i) {
+    unsigned int flags = 0, config = 0;
+    std::size_t cd_count = 0;
+    const H5Z_filter_t filter =
+        H5Pget_filter2(dcpl.get(), static_cast<unsigned>(i), &flags, &cd_count, nullptr, 0,
+                       nullptr, &config);
+    if (filter == H5Z_FILTER_DEFLATE) {
+      ratio = 1100;
+    } else if (filter != H5Z_FILTER_SHUFFLE && filter != H5Z_FILTER_FLETCHER32) {
+      return;  // another compressor (szip, n-bit, scale-offset, ...): ratio unknown
+    }
+  }
+  const std::uint64_t stored = H5Dget_storage_size(dataset);
+  const std::optional<std::uint64_t> enough = checked_product(stored, ratio);
+  if (enough && *enough < bytes) {
+    fail(where.file, where.object,
+         "the file stores " + std::to_string(stored) + " bytes of data for " +
+             std::to_string(bytes) + " bytes of values: truncated, unfinished or corrupt");
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Reading strings from an attribute or a dataset (variable or fixed length).
 
 enum class Source { kAttribute, kDataset };
@@ -294,6 +357,11 @@ std::vector<std::string> read_strings(hid_t object, Source source, hid_t file_ty
   const hssize_t count = space_points(space, where);
   std::vector<std::string> result;
   if (count == 0) return result;
+  if (static_cast<std::uint64_t>(count) > kMaxStrings) {
+    fail(where.file, where.object,
+         label + ": holds " + std::to_string(count) + " strings, more than the " +
+             std::to_string(kMaxStrings) + " this reader reads (corrupt file?)");
+  }
   const auto n = static_cast<std::size_t>(count);
   const htri_t variable =
       check_tri(H5Tis_variable_str(file_type), where, "cannot inspect the string type");
@@ -319,6 +387,13 @@ std::vector<std::string> read_strings(hid_t object, Source source, hid_t file_ty
   // Fixed length: read the raw bytes of each element, cut at the first '\0', strip space padding.
   const std::size_t size = H5Tget_size(file_type);
   if (size == 0) fail_hdf5(where.file, where.object, label + ": cannot read the string size");
+  const std::optional<std::uint64_t> bytes = checked_product(n, size);
+  if (!bytes || *bytes > kMaxStringBytes) {
+    fail(where.file, where.object,
+         label + ": " + std::to_string(n) + " strings of " + std::to_string(size) +
+             " bytes, more than the " + std::to_string(kMaxStringBytes) +
+             " bytes this reader reads (corrupt file?)");
+  }
   Handle mem_type = checked(H5Tcopy(file_type), H5Tclose, where, "cannot copy the string type");
   std::vector<char> buffer(n * size, '\0');
   const herr_t status =
@@ -361,16 +436,127 @@ void sync_path(const std::string& path, bool is_folder, const std::string& file_
   }
 }
 
-// Temporary paths being written by live writers of this process (guarded by g_hdf5_mutex).
+// Final paths being written by live writers of this process (guarded by g_hdf5_mutex).
+std::set<std::string>& active_final_paths() {
+  static std::set<std::string> paths;
+  return paths;
+}
+
+// Temporary paths of live writers of this process (guarded by g_hdf5_mutex): the stale-file
+// cleanup never removes one of them, even though their pid is this process's.
 std::set<std::string>& active_temp_paths() {
   static std::set<std::string> paths;
   return paths;
 }
 
-std::string registry_key(const std::string& path) {
+std::string normalized_key(const std::string& path) {
   std::error_code ec;
   const fs::path absolute = fs::absolute(path, ec);
   return ec ? path : absolute.lexically_normal().string();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Temporary file names (docs/hdf5.md, "Temporary file names").
+//
+// "<dir>/<stem>.<pid>.<n><ext>.tmp" for the final path "<dir>/<stem><ext>" (ext = the last
+// extension, ".h5"): run.h5 -> run.4242.7.h5.tmp. The pid and a process-wide counter make the
+// name unique per process and writer; the ".h5.tmp" ending keeps the old globs (*.h5.tmp,
+// *.tmp) matching, and a name never ends in ".h5", so no reader of *.h5 sees it.
+
+std::atomic<std::uint64_t> g_temp_counter{0};
+
+struct TempName {
+  std::string stem, extension;  // of the final file name
+};
+
+TempName split_final_name(const std::string& final_path) {
+  const fs::path name = fs::path(final_path).filename();
+  return TempName{name.stem().string(), name.extension().string()};
+}
+
+std::string temp_file_name(const TempName& parts, long pid, std::uint64_t counter) {
+  return parts.stem + "." + std::to_string(pid) + "." + std::to_string(counter) + parts.extension +
+         ".tmp";
+}
+
+bool all_digits(const std::string& s) {
+  return !s.empty() && s.size() <= 19 &&
+         std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// If `file_name` is a temporary name of the final file `parts` ("<stem>.<pid>.<n><ext>.tmp"),
+// the pid; if it is the old shared name "<stem><ext>.tmp", 0; otherwise -1.
+long temp_file_owner(const TempName& parts, const std::string& file_name) {
+  const std::string final_name = parts.stem + parts.extension;
+  if (file_name == final_name + ".tmp") return 0;
+  const std::string prefix = parts.stem + ".";
+  const std::string suffix = parts.extension + ".tmp";
+  if (file_name.size() <= prefix.size() + suffix.size() ||
+      file_name.compare(0, prefix.size(), prefix) != 0 ||
+      file_name.compare(file_name.size() - suffix.size(), suffix.size(), suffix) != 0) {
+    return -1;
+  }
+  const std::string middle =
+      file_name.substr(prefix.size(), file_name.size() - prefix.size() - suffix.size());
+  const std::size_t dot = middle.find('.');
+  if (dot == std::string::npos) return -1;
+  const std::string pid = middle.substr(0, dot), counter = middle.substr(dot + 1);
+  if (!all_digits(pid) || !all_digits(counter)) return -1;
+  const long value = std::stol(pid);
+  return value > 0 ? value : -1;
+}
+
+// True if a process with this pid exists (in this pid namespace).
+bool process_alive(long pid) {
+  if (pid <= 0) return false;
+  if (::kill(static_cast<pid_t>(pid), 0) == 0) return true;
+  return errno != ESRCH;  // EPERM: it exists, it is someone else's
+}
+
+// True if some process holds a lock on the file (HDF5 1.10+ flock()s every file it has open,
+// exclusively when writing, unless HDF5_USE_FILE_LOCKING=FALSE). Unknown counts as locked.
+bool file_is_locked(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK);
+  if (fd < 0) return errno != ENOENT;
+  const bool locked = ::flock(fd, LOCK_SH | LOCK_NB) != 0;
+  ::close(fd);  // also releases our lock
+  return locked;
+}
+
+// Removes the temporary files of `final_path` that no live writer owns: their writer was
+// killed. Caller holds g_hdf5_mutex (for active_temp_paths()). Never throws.
+std::size_t remove_stale_temps_locked(const std::string& final_path) noexcept {
+  std::size_t removed = 0;
+  try {
+    const TempName parts = split_final_name(final_path);
+    if (parts.stem.empty()) return 0;
+    fs::path folder = fs::path(final_path).parent_path();
+    if (folder.empty()) folder = ".";
+    std::error_code ec;
+    fs::directory_iterator it(folder, ec), end;
+    const long self = static_cast<long>(::getpid());
+    for (; !ec && it != end; it.increment(ec)) {
+      const std::string name = it->path().filename().string();
+      const long owner = temp_file_owner(parts, name);
+      if (owner < 0) continue;
+      std::error_code type_ec;
+      if (!it->is_regular_file(type_ec) || type_ec) continue;
+      const std::string path = it->path().string();
+      if (owner == self) {
+        if (active_temp_paths().count(normalized_key(path))) continue;  // one of ours, live
+      } else if (owner > 0 && process_alive(owner)) {
+        continue;  // another live process on this machine is writing it
+      }
+      // The owner is gone (or a pre-pid "<final>.tmp"); a lock means someone still writes it
+      // (e.g. a process in another pid namespace sharing the folder).
+      if (file_is_locked(path)) continue;
+      std::error_code rm_ec;
+      if (fs::remove(path, rm_ec) && !rm_ec) ++removed;
+    }
+  } catch (...) {
+    // Best effort: a leftover temporary file is harmless (readers never open *.tmp).
+  }
+  return removed;
 }
 
 }  // namespace
@@ -437,13 +623,23 @@ bool hdf5_library_is_threadsafe() {
 
 std::mutex& hdf5_mutex() { return g_hdf5_mutex; }
 
+std::size_t remove_stale_temp_files(const std::string& final_path) {
+  if (final_path.empty()) return 0;
+  ApiLock lock;
+  return remove_stale_temps_locked(final_path);
+}
+
 // =============================================================================================
 // Hdf5Writer
 
 struct Hdf5Writer::State {
   std::string final_path;
   std::string temp_path;
-  std::string registry_key;
+  std::string registry_key;       // of final_path, in active_final_paths()
+  std::string temp_registry_key;  // of temp_path, in active_temp_paths()
+  bool temp_created = false;      // temp_path is our file (created with O_EXCL)
+  dev_t temp_device = 0;          // identity of that file, checked before the rename
+  ino_t temp_inode = 0;
   Hdf5WriteOptions options;
   Handle file;
   bool committed = false;
@@ -452,16 +648,69 @@ struct Hdf5Writer::State {
 
   Where at(const std::string& object) const { return Where{temp_path, object}; }
 
+  // True if temp_path still names the file this writer created.
+  bool temp_is_ours() const {
+    struct stat st {};
+    return ::lstat(temp_path.c_str(), &st) == 0 && st.st_dev == temp_device &&
+           st.st_ino == temp_inode;
+  }
+
   // Closes and deletes the temporary file (caller holds the lock). Never throws.
   void abandon() noexcept {
     file.reset();
-    if (!committed && !temp_path.empty()) {
+    // Only our own file: if someone replaced temp_path meanwhile, theirs is left alone.
+    if (!committed && temp_created && temp_is_ours()) {
       std::error_code ec;
       fs::remove(temp_path, ec);
     }
+    temp_created = false;
+    release_names();
+  }
+
+  void release_names() noexcept {
     if (!registry_key.empty()) {
-      active_temp_paths().erase(registry_key);
+      active_final_paths().erase(registry_key);
       registry_key.clear();
+    }
+    if (!temp_registry_key.empty()) {
+      active_temp_paths().erase(temp_registry_key);
+      temp_registry_key.clear();
+    }
+  }
+
+  // Picks "<stem>.<pid>.<n><ext>.tmp" beside final_path and creates it empty with O_EXCL, so
+  // that no other writer (of any process, on any machine sharing the folder) can have the same
+  // temporary file. Caller holds the lock.
+  void create_temp_file() {
+    const TempName parts = split_final_name(final_path);
+    const fs::path folder = fs::path(final_path).parent_path();
+    const long pid = static_cast<long>(::getpid());
+    for (int attempt = 0;; ++attempt) {
+      const std::string name = temp_file_name(parts, pid, ++g_temp_counter);
+      const std::string path = folder.empty() ? name : (folder / name).string();
+      const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+      if (fd < 0) {
+        const int error = errno;
+        // Taken: a leftover of an earlier process that had our pid, or a writer in another pid
+        // namespace. Try the next number.
+        if (error == EEXIST && attempt < 1000) continue;
+        fail(path, "",
+             "cannot create the temporary file: " + std::string(std::strerror(error)));
+      }
+      struct stat st {};
+      const int stat_status = ::fstat(fd, &st);
+      const int stat_errno = errno;
+      ::close(fd);
+      temp_path = path;
+      temp_created = true;
+      if (stat_status != 0) {
+        fail(path, "", "cannot stat the temporary file: " + std::string(std::strerror(stat_errno)));
+      }
+      temp_device = st.st_dev;
+      temp_inode = st.st_ino;
+      temp_registry_key = normalized_key(path);
+      active_temp_paths().insert(temp_registry_key);
+      return;
     }
   }
 
@@ -552,7 +801,6 @@ Hdf5Writer::Hdf5Writer(std::string final_path, Hdf5WriteOptions options)
     : state_(std::make_unique<State>()) {
   State& s = *state_;
   s.final_path = std::move(final_path);
-  s.temp_path = s.final_path + ".tmp";
   s.options = options;
   if (s.final_path.empty()) fail("\"\"", "", "empty output path");
   try {
@@ -562,6 +810,9 @@ Hdf5Writer::Hdf5Writer(std::string final_path, Hdf5WriteOptions options)
   }
   std::error_code ec;
   if (fs::is_directory(s.final_path, ec)) fail(s.final_path, "", "is a folder, expected a file");
+  if (!fs::path(s.final_path).has_filename()) {
+    fail(s.final_path, "", "no file name, expected a file path");
+  }
   const fs::path parent = fs::path(s.final_path).parent_path();
   if (!parent.empty()) {
     fs::create_directories(parent, ec);
@@ -569,18 +820,21 @@ Hdf5Writer::Hdf5Writer(std::string final_path, Hdf5WriteOptions options)
   }
 
   ApiLock lock;
-  const std::string key = registry_key(s.temp_path);
-  if (!active_temp_paths().insert(key).second) {
-    fail(s.final_path, "", "another Hdf5Writer of this process is already writing " + s.temp_path);
+  const std::string key = normalized_key(s.final_path);
+  if (!active_final_paths().insert(key).second) {
+    fail(s.final_path, "", "another Hdf5Writer of this process is already writing this file");
   }
   s.registry_key = key;
   try {
+    // Leftovers of killed writers of this file go first (never a live writer's file).
+    (void)remove_stale_temps_locked(s.final_path);
+    s.create_temp_file();
     const Where where = s.at("");
     // Strong close degree: closing the file closes everything in it, so that after a successful
     // H5Fclose the file on disk is whole before it is renamed.
     Handle fapl = make_plist(H5P_FILE_ACCESS, where);
     check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG), where, "cannot set close degree");
-    // TRUNC only ever on the temporary path (SPEC section 11).
+    // TRUNC only ever on our own, just created, empty temporary file (SPEC section 11).
     hid_t id = H5Fcreate(s.temp_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
     if (id < 0) fail_hdf5(s.temp_path, "", "cannot create the temporary file");
     s.file = Handle(id, H5Fclose);
@@ -820,17 +1074,27 @@ void Hdf5Writer::commit() {
   check(H5Fflush(s.file.get(), H5F_SCOPE_GLOBAL), root, "cannot flush the file");
   if (s.file.close() < 0) fail_hdf5(s.temp_path, "", "cannot close the file");
   if (s.options.sync_to_disk) sync_path(s.temp_path, /*is_folder=*/false, s.temp_path);
+  // Only the file this writer created and closed may become the final file: if temp_path was
+  // removed or replaced meanwhile (by hand, or by another machine's cleanup), refuse.
+  if (!s.temp_is_ours()) {
+    fail(s.final_path, "",
+         "the temporary file " + s.temp_path +
+             " was removed or replaced while it was written; the final file is left as it was");
+  }
+  // rename(2) is atomic: the final path names the old complete file or the new complete one,
+  // never a partial one. Several writers of one file (other processes) each rename their own
+  // complete temporary file: the last rename wins.
   if (std::rename(s.temp_path.c_str(), s.final_path.c_str()) != 0) {
     fail(s.final_path, "",
          "cannot rename " + s.temp_path + " to it: " + std::string(std::strerror(errno)));
   }
   s.committed = true;
+  s.temp_created = false;
   if (s.options.sync_to_disk) {
     const fs::path parent = fs::path(s.final_path).parent_path();
     sync_path(parent.empty() ? "." : parent.string(), /*is_folder=*/true, s.final_path);
   }
-  active_temp_paths().erase(s.registry_key);
-  s.registry_key.clear();
+  s.release_names();
 }
 
 bool Hdf5Writer::committed() const noexcept { return state_ && state_->committed; }
@@ -1154,10 +1418,20 @@ Table Hdf5Reader::read_table(const std::string& path) const {
   if (dims.size() != 2) {
     fail(s.path, path, "shape " + describe_shape(dims) + ", expected a 2-D table [rows, cols]");
   }
+  // The shape comes from the file: check it before allocating for it.
+  const std::optional<std::uint64_t> values = checked_product(dims[0], dims[1]);
+  const std::optional<std::uint64_t> bytes =
+      values ? checked_product(*values, sizeof(double)) : std::nullopt;
+  if (!bytes || *bytes > kMaxTableBytes) {
+    fail(s.path, path,
+         "shape " + describe_shape(dims) + " is larger than the " +
+             std::to_string(kMaxTableBytes >> 30) + " GiB a table may have (corrupt file?)");
+  }
+  if (*bytes > 0) check_table_storage(dataset.get(), *bytes, where);
   Table table;
   table.rows = static_cast<std::size_t>(dims[0]);
   table.cols = static_cast<std::size_t>(dims[1]);
-  table.data.resize(table.rows * table.cols);
+  table.data.resize(static_cast<std::size_t>(*values));
   if (!table.data.empty()) {
     check(
         H5Dread(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, table.data.data()),

@@ -1,12 +1,16 @@
 // Crash-safe HDF5 writing and checked reading (SPEC sections 5 and 11), over the HDF5 C API.
 //
 // Guarantees (details and reasons in docs/hdf5.md):
-// - A final path is never opened for writing. Hdf5Writer writes "<final>.tmp" beside it and
-//   commit() writes the root attribute status = "complete" last, flushes, closes, syncs the file
-//   to disk and renames it over the final path (atomic on POSIX). A writer destroyed without
-//   commit() deletes its temporary file: the final path is then exactly as it was before. (A
-//   process killed outright leaves a stale "<final>.tmp", which the next writer overwrites;
-//   readers never look at it.)
+// - A final path is never opened for writing. Hdf5Writer writes a temporary file beside it,
+//   "<stem>.<pid>.<n><ext>.tmp" for "<stem><ext>" (run.h5 -> run.4242.7.h5.tmp: unique per
+//   process and writer, created with O_EXCL), and commit() writes the root attribute
+//   status = "complete" last, flushes, closes, syncs the file to disk and renames it over the
+//   final path (atomic on POSIX). A writer destroyed without commit() deletes its temporary
+//   file: the final path is then exactly as it was before. Two processes writing the same file
+//   each write their own temporary file; the last rename wins, and the final path only ever
+//   names a complete file. (A process killed outright leaves a stale temporary file; the next
+//   writer of that final path removes it, see remove_stale_temp_files(); readers never look at
+//   *.tmp files.)
 // - Tables are 2-D float64 datasets [rows = samples, cols = signals], time-major, stored
 //   row-major, so numpy/h5py read them as [N, k] exactly as written, with string-array
 //   attributes "columns" and "units" (and "unit" when all units are equal).
@@ -109,10 +113,11 @@ struct Hdf5WriteOptions {
 ///   out.commit();   // only now does the final file appear (or get replaced)
 class Hdf5Writer {
  public:
-  /// Creates "<final_path>.tmp" (truncating a stale temporary file from an earlier crash; never
-  /// touching final_path) and any missing parent folders. Throws Hdf5Error if the folder cannot
-  /// be created or written, if final_path is a folder, or if another Hdf5Writer of this process
-  /// is already writing the same temporary path.
+  /// Creates any missing parent folders, removes stale temporary files of final_path (see
+  /// remove_stale_temp_files()) and creates this writer's own temporary file
+  /// "<stem>.<pid>.<n><ext>.tmp" beside final_path (never touching final_path). Throws
+  /// Hdf5Error if the folder cannot be created or written, if final_path is a folder, or if
+  /// another Hdf5Writer of this process is already writing final_path.
   explicit Hdf5Writer(std::string final_path, Hdf5WriteOptions options = {});
   /// Not committed: closes and deletes the temporary file (never throws).
   ~Hdf5Writer();
@@ -169,7 +174,9 @@ class Hdf5Writer {
 
   /// Checks that set_format() was called, writes root attribute status = "complete" last,
   /// flushes, closes, syncs (options.sync_to_disk) and renames the temporary file over
-  /// final_path. After it (or after it threw) the writer accepts no more calls.
+  /// final_path. Refuses (Hdf5Error, final_path untouched) if the temporary file was removed or
+  /// replaced by someone else meanwhile. After it (or after it threw) the writer accepts no more
+  /// calls.
   void commit();
 
   bool committed() const noexcept;
@@ -236,6 +243,15 @@ class Hdf5Reader {
   const State& open_state() const;
   std::unique_ptr<State> state_;
 };
+
+/// Removes the temporary files of `final_path` that no live writer owns: names
+/// "<stem>.<pid>.<n><ext>.tmp" beside it whose process no longer exists (or is this process but
+/// has no live Hdf5Writer for it), and the older shared name "<final_path>.tmp"; a file that
+/// some process holds a lock on (HDF5 locks the files it writes) is kept. Hdf5Writer calls this
+/// before it writes final_path; call it for a file that is skipped (up to date) to tidy the
+/// leftovers of a killed run. Returns how many files were removed; never throws. Assumes the
+/// writers of a folder run on this machine, in this pid namespace (docs/hdf5.md).
+std::size_t remove_stale_temp_files(const std::string& final_path);
 
 /// True if the linked HDF5 library was built thread-safe (H5is_library_threadsafe).
 bool hdf5_library_is_threadsafe();

@@ -29,6 +29,7 @@ struct PaperTables::Entries {
 
   std::string source;
   std::map<std::string, Entry> by_path;
+  std::size_t nodes_visited = 0;  // by flatten(), aliases counted each time they are used
 
   const Entry* find(const std::string& path) const {
     const auto found = by_path.find(path);
@@ -55,12 +56,31 @@ std::string item_path(const std::string& parent, std::size_t index) {
   return parent + "[" + std::to_string(index) + "]";
 }
 
-/// Adds `node` at `path` and everything below it.
-void flatten(const YAML::Node& node, const std::string& path, Entries& entries) {
+/// Limits of the document (the shipped file has about 500 nodes, 4 levels). A YAML alias (*name)
+/// stands for its whole anchored subtree, so without them a small file could expand into
+/// billions of entries ("billion laughs"), and an alias inside its own anchor (a: &x [*x]) nests
+/// without end; both were found by fuzz_paper_tables (lib/io/test/fuzz_regression_test.cpp).
+constexpr std::size_t kMaxNodes = 50000;
+constexpr int kMaxDepth = 64;
+
+/// Adds `node` at `path` and everything below it; `depth` = nesting level of `node` (root 0).
+void flatten(const YAML::Node& node, const std::string& path, Entries& entries, int depth) {
   Entries::Entry entry;
   entry.line = line_of(node);
   entry.shown = describe(node);
   const Location where{entries.source, entry.line, path.empty() ? kDocumentKeyPath : path};
+  if (depth > kMaxDepth) {
+    where.fail("nested too deeply", "more than " + std::to_string(kMaxDepth) + " levels",
+               "at most " + std::to_string(kMaxDepth) +
+                   " levels of maps and sequences (an alias *name inside its own anchor nests "
+                   "without end)");
+  }
+  if (++entries.nodes_visited > kMaxNodes) {
+    where.fail("too many entries", "more than " + std::to_string(kMaxNodes) + " nodes",
+               "at most " + std::to_string(kMaxNodes) +
+                   " maps, sequences and scalars (each use of an alias *name counts its whole "
+                   "anchored subtree)");
+  }
 
   switch (node.Type()) {
     case YAML::NodeType::Map: {
@@ -85,24 +105,21 @@ void flatten(const YAML::Node& node, const std::string& path, Entries& entries) 
           key_where.fail("duplicate key", name, "each key once per map");
         }
         entry.keys.push_back(name);
-        flatten(value, child_path(path, name), entries);
+        flatten(value, child_path(path, name), entries, depth + 1);
       }
       break;
     }
     case YAML::NodeType::Sequence:
       entry.kind = Kind::kSequence;
       for (auto it = node.begin(); it != node.end(); ++it) {
-        flatten(*it, item_path(path, entry.size++), entries);
+        flatten(*it, item_path(path, entry.size++), entries, depth + 1);
       }
       break;
     case YAML::NodeType::Scalar:
       entry.kind = Kind::kScalar;
       entry.scalar = node.Scalar();
-      try {
-        entry.value = read_double(node, where);  // strict: plain, decimal, finite
-      } catch (const ConfigError&) {
-        entry.value.reset();  // a word or a quoted string: text, not a number
-      }
+      // Strict as read_double: plain, decimal, finite; a word or a quoted string is text.
+      entry.value = try_read_double(node);
       break;
     case YAML::NodeType::Null:
     case YAML::NodeType::Undefined:
@@ -151,7 +168,7 @@ PaperTables PaperTables::load_from_string(const std::string& text,
   }
   auto entries = std::make_shared<Entries>();
   entries->source = display_name;
-  flatten(root, "", *entries);
+  flatten(root, "", *entries, 0);
   return PaperTables(std::move(entries));
 }
 

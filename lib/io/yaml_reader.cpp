@@ -1,10 +1,13 @@
 #include "io/yaml_reader.h"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <string_view>
 #include <system_error>
 #include <utility>
@@ -78,27 +81,76 @@ void Location::fail(const std::string& problem, const std::string& got,
   throw ConfigError(file, line, path, problem, got, expected);
 }
 
+namespace {
+
+// The source line `line` (1-based) in quotes, the "value" of a syntax error; "end of file" past
+// the end.
+std::string source_line(const std::string& text, int line) {
+  if (line <= 0) return "end of file";
+  std::size_t begin = 0;
+  for (int i = 1; i < line && begin != std::string::npos; ++i) {
+    begin = text.find('\n', begin);
+    if (begin != std::string::npos) ++begin;
+  }
+  if (begin == std::string::npos || begin >= text.size()) return "end of file";
+  const std::size_t end = text.find('\n', begin);
+  return '"' + text.substr(begin, end == std::string::npos ? end : end - begin) + '"';
+}
+
+// Only the start of each document matters here.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// yaml-cpp 0.7 never stops on a token that cannot start a node outside a flow collection (a
+// stray ',' at the top level, "- a\n,"): its parser reports one null document after another
+// without consuming the token, so YAML::LoadAll allocates until memory runs out (found by
+// fuzz_vehicle_config; lib/io/test/fuzz_regression_test.cpp). Every real document consumes at
+// least one token, so a document that starts where the previous one started is that state:
+// reported here as a syntax error at the token, before LoadAll is called.
+void check_parser_progresses(const std::string& text, const std::string& file) {
+  std::istringstream stream(text);
+  YAML::Parser parser(stream);
+  DocumentStarts handler;
+  while (parser.HandleNextDocument(handler)) {
+    const std::size_t n = handler.starts.size();
+    if (n >= 2 && handler.starts[n - 1].pos <= handler.starts[n - 2].pos) {
+      const YAML::Mark& stuck = handler.starts[n - 1];
+      const int line = stuck.line + 1;
+      const std::size_t pos = static_cast<std::size_t>(std::max(stuck.pos, 0));
+      const std::string token = pos < text.size() ? one_line(text.substr(pos, 1)) : "?";
+      throw ConfigError(file, line, kDocumentKeyPath,
+                        "invalid YAML: '" + token + "' cannot start a value here",
+                        source_line(text, line), "valid YAML");
+    }
+  }
+}
+
+}  // namespace
+
 YAML::Node parse_yaml(const std::string& text, const std::string& file) {
   std::vector<YAML::Node> documents;
   try {
+    check_parser_progresses(text, file);
     documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& error) {
     const int line = error.mark.is_null() ? 0 : error.mark.line + 1;
     // The offending source line is the most useful "value" of a syntax error.
-    std::string source_line = "end of file";
-    if (line > 0) {
-      std::size_t begin = 0;
-      for (int i = 1; i < line && begin != std::string::npos; ++i) {
-        begin = text.find('\n', begin);
-        if (begin != std::string::npos) ++begin;
-      }
-      if (begin != std::string::npos && begin < text.size()) {
-        const std::size_t end = text.find('\n', begin);
-        source_line = '"' + text.substr(begin, end == std::string::npos ? end : end - begin) + '"';
-      }
-    }
-    throw ConfigError(file, line, kDocumentKeyPath, "invalid YAML: " + error.msg, source_line,
-                      "valid YAML");
+    throw ConfigError(file, line, kDocumentKeyPath, "invalid YAML: " + error.msg,
+                      source_line(text, line), "valid YAML");
   }
   if (documents.empty()) {
     throw ConfigError(file, 1, kDocumentKeyPath, "empty document", "no YAML content", "a YAML map");
@@ -141,6 +193,17 @@ double read_double(const YAML::Node& node, const Location& where, Bound bound) {
   if (!std::isfinite(value)) where.fail("not finite", text, expected);
   if (bound == Bound::kPositive && !(value > 0.0)) where.fail("must be > 0", text, expected);
   if (bound == Bound::kNonNegative && !(value >= 0.0)) where.fail("must be >= 0", text, expected);
+  return value;
+}
+
+std::optional<double> try_read_double(const YAML::Node& node) {
+  if (!is_plain_scalar(node)) return std::nullopt;
+  const std::string_view digits = strip_plus(node.Scalar());
+  double value = 0.0;
+  const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  if (error != std::errc() || end != digits.data() + digits.size() || !std::isfinite(value)) {
+    return std::nullopt;
+  }
   return value;
 }
 

@@ -55,6 +55,9 @@ enum class Bound { kFinite, kPositive, kNonNegative };
 
 // Reads of one node. `where` locates the node for messages.
 double read_double(const YAML::Node& node, const Location& where, Bound bound = Bound::kFinite);
+/// What read_double(node, where, Bound::kFinite) returns, or nothing where it would throw: for
+/// code that tells numbers from words in bulk (exceptions are slow).
+std::optional<double> try_read_double(const YAML::Node& node);
 int read_int(const YAML::Node& node, const Location& where);
 std::uint64_t read_uint64(const YAML::Node& node, const Location& where);
 /// Only the plain scalars `true` and `false` (YAML 1.1's yes/no/on/off/y/n and 1/0 are errors).

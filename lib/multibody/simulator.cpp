@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdarg>
+#include <cstring>
+#include <limits>
 #include <memory>
 
 #include <cvode/cvode.h>
@@ -21,7 +24,35 @@ struct RhsContext {
   const vehicle::RoadInput* road = nullptr;
   VehicleData* data = nullptr;
   EvaluationStatus last_status = EvaluationStatus::kOk;
+  // Model evaluations that failed (recoverable for CVODE: it retries a smaller step).
+  long failed_evaluations = 0;
+  EvaluationStatus last_failure = EvaluationStatus::kOk;
+  double last_failure_time = 0;
+  // What CVODE reported through its error handler (instead of printing to stderr, where the
+  // messages of parallel runs would interleave without saying which run they belong to).
+  std::string last_cvode_error;
+  long cvode_warnings = 0;
+  long step_underflow_warnings = 0;  ///< "t + h = t": the step no longer advances time
+  bool abort_step_underflow = false;  ///< set once CVODE stops repeating that warning
 };
+
+/// CVODE's error and warning messages: kept for the run's error message, not printed.
+void cvode_message(int error_code, const char* /*module*/, const char* /*function*/, char* msg,
+                   void* user_data) {
+  auto* ctx = static_cast<RhsContext*>(user_data);
+  const std::string text = msg ? msg : "";
+  if (error_code != CV_WARNING) {
+    ctx->last_cvode_error = text;
+    return;
+  }
+  ++ctx->cvode_warnings;
+  if (text.find("t + h = t") != std::string::npos) ++ctx->step_underflow_warnings;
+  // CVODE says this after its last "t + h = t" warning (mxhnil, 10 by default). By then the step
+  // has been below the round-off of t for many steps: the run cannot progress, and going on
+  // would only burn max_steps futile steps (tens of seconds) before CV_TOO_MUCH_WORK.
+  if (text.find("will not be issued again") != std::string::npos && ctx->step_underflow_warnings > 0)
+    ctx->abort_step_underflow = true;
+}
 
 std::array<vehicle::ContactInput, vehicle::kNumCorners> road_at(const vehicle::RoadInput& road,
                                                                 double t) {
@@ -32,10 +63,16 @@ std::array<vehicle::ContactInput, vehicle::kNumCorners> road_at(const vehicle::R
 
 int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
   auto* ctx = static_cast<RhsContext*>(user_data);
+  if (ctx->abort_step_underflow) return -1;  // unrecoverable: CVode returns CV_RHSFUNC_FAIL
   const double* yv = N_VGetArrayPointer(y);
   double* dv = N_VGetArrayPointer(ydot);
   const Eigen::Map<const GenVec> z(yv), z_dot(yv + kDof);
   ctx->last_status = evaluate(*ctx->model, *ctx->data, z, z_dot, road_at(*ctx->road, t));
+  if (ctx->last_status != EvaluationStatus::kOk) {
+    ++ctx->failed_evaluations;
+    ctx->last_failure = ctx->last_status;
+    ctx->last_failure_time = t;
+  }
   switch (ctx->last_status) {
     case EvaluationStatus::kOk: break;
     case EvaluationStatus::kPositionProblemFailed:
@@ -90,7 +127,10 @@ std::string flag_name(int flag) {
   return s;
 }
 
-SolverStatistics read_statistics(void* memory, long restarts, long roots) {
+/// The counters of the run: those of CVODE since its last (re)initialisation, which CVodeReInit
+/// resets to zero, plus `before`, the sum over the earlier segments.
+SolverStatistics read_statistics(void* memory, const SolverStatistics& before, long restarts,
+                                 long roots) {
   SolverStatistics s;
   CVodeGetNumSteps(memory, &s.steps);
   CVodeGetNumRhsEvals(memory, &s.rhs_evaluations);
@@ -98,17 +138,50 @@ SolverStatistics read_statistics(void* memory, long restarts, long roots) {
   CVodeGetNumErrTestFails(memory, &s.error_test_failures);
   CVodeGetNumNonlinSolvConvFails(memory, &s.nonlinear_failures);
   CVodeGetLastStep(memory, &s.last_step);
+  s.steps += before.steps;
+  s.rhs_evaluations += before.rhs_evaluations;
+  s.linear_setups += before.linear_setups;
+  s.error_test_failures += before.error_test_failures;
+  s.nonlinear_failures += before.nonlinear_failures;
   s.restarts = restarts;
   s.root_returns = roots;
   return s;
 }
 
+std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+std::string format(const char* fmt, ...) {
+  char buffer[512];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buffer, sizeof buffer, fmt, args);
+  va_end(args);
+  return buffer;
+}
+
+/// What a CVODE failure flag means for this simulation, in terms of its settings.
+std::string explain_flag(int flag, const vehicle::SimulationSettings& settings) {
+  switch (flag) {
+    case CV_TOO_MUCH_WORK:
+      return format("more than simulation.max_steps = %ld steps without reaching the next output "
+                    "time (output_step_s %g)",
+                    settings.max_steps, settings.output_step);
+    case CV_TOO_MUCH_ACC:
+      return format("the tolerances cannot be met in double precision (relative_tolerance %g, "
+                    "abs_tol_position %g, abs_tol_velocity %g)",
+                    settings.relative_tolerance, settings.abs_tol_position,
+                    settings.abs_tol_velocity);
+    case CV_ERR_FAILURE: return "the local error test failed repeatedly";
+    case CV_CONV_FAILURE: return "the corrector iteration failed to converge repeatedly";
+    default: return {};
+  }
+}
+
 TruthSample make_sample(const VehicleModel& model, VehicleData& data,
                         const vehicle::RoadInput& road, double t, const GenVec& z,
-                        const GenVec& z_dot, bool* ok) {
+                        const GenVec& z_dot, EvaluationStatus* status) {
   TruthSample s;
   const auto in = road_at(road, t);
-  *ok = evaluate(model, data, z, z_dot, in) == EvaluationStatus::kOk;
+  *status = evaluate(model, data, z, z_dot, in);
   s.time = t;
   s.z = z;
   s.z_dot = z_dot;
@@ -143,22 +216,40 @@ SimulationResult simulate(const VehicleModel& model, const vehicle::RoadInput& r
     return result;
   }
   VehicleData data(model);
-  RhsContext ctx{&model, &road, &data};
+  RhsContext ctx;
+  ctx.model = &model;
+  ctx.road = &road;
+  ctx.data = &data;
   Cvode cv;
   long restarts = 0, roots = 0;
+  SolverStatistics earlier;  // counters of the segments before the last CVodeReInit
   auto fail = [&](const std::string& what, int flag, double t) {
     result.ok = false;
     result.time_reached = t;
-    if (cv.memory) result.statistics = read_statistics(cv.memory, restarts, roots);
-    char buffer[512];
-    std::snprintf(buffer, sizeof buffer,
-                  "%s failed with %s at t = %.6f s (steps %ld, rhs evaluations %ld, error-test "
-                  "failures %ld, last step %.3g s%s%s)",
-                  what.c_str(), flag_name(flag).c_str(), t, result.statistics.steps,
-                  result.statistics.rhs_evaluations, result.statistics.error_test_failures,
-                  result.statistics.last_step, flag == CV_RHSFUNC_FAIL || flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR ? "; model: " : "",
-                  flag == CV_RHSFUNC_FAIL || flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR ? to_string(ctx.last_status) : "");
-    result.error = buffer;
+    if (cv.memory) result.statistics = read_statistics(cv.memory, earlier, restarts, roots);
+    const SolverStatistics& st = result.statistics;
+    std::string e = what + " failed with " + flag_name(flag) + format(" at t = %.7g s", t);
+    std::string why = explain_flag(flag, settings);
+    const bool rhs_failed =
+        flag == CV_RHSFUNC_FAIL || flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR;
+    if (ctx.abort_step_underflow)  // CVode reports it as CV_RHSFUNC_FAIL or CV_CONV_FAILURE
+      why = format("stopped by the simulator: the step size fell below the round-off of t "
+                   "(CVODE warned \"t + h = t\" %ld times)",
+                   ctx.step_underflow_warnings);
+    else if (rhs_failed)
+      why = std::string("the model evaluation failed: ") + to_string(ctx.last_status);
+    // (a failed CVode call's own failed evaluations are listed below)
+    if (!why.empty()) e += ": " + why;
+    e += format(" (steps %ld, rhs evaluations %ld, error-test failures %ld, corrector failures %ld, "
+                "last step %.3g s, restarts %ld",
+                st.steps, st.rhs_evaluations, st.error_test_failures, st.nonlinear_failures,
+                st.last_step, restarts);
+    if (ctx.failed_evaluations > 0)
+      e += format("; %ld failed model evaluations, the last at t = %.7g s: %s",
+                  ctx.failed_evaluations, ctx.last_failure_time, to_string(ctx.last_failure));
+    e += ")";
+    if (!ctx.last_cvode_error.empty()) e += " CVODE: " + ctx.last_cvode_error;
+    result.error = e;
     return result;
   };
 
@@ -181,6 +272,8 @@ SimulationResult simulate(const VehicleModel& model, const vehicle::RoadInput& r
   if ((flag = CVodeSVtolerances(cv.memory, settings.relative_tolerance, cv.abstol)) != CV_SUCCESS)
     return fail("CVodeSVtolerances", flag, 0);
   if ((flag = CVodeSetUserData(cv.memory, &ctx)) != CV_SUCCESS) return fail("CVodeSetUserData", flag, 0);
+  if ((flag = CVodeSetErrHandlerFn(cv.memory, cvode_message, &ctx)) != CV_SUCCESS)
+    return fail("CVodeSetErrHandlerFn", flag, 0);
   if (settings.nonlinear_solver == vehicle::NonlinearSolver::kNewtonDense) {
     cv.matrix = SUNDenseMatrix(kStateSize, kStateSize, cv.context);
     cv.solver = SUNLinSol_Dense(cv.y, cv.matrix, cv.context);
@@ -204,9 +297,12 @@ SimulationResult simulate(const VehicleModel& model, const vehicle::RoadInput& r
   breaks.push_back(duration);
   const long n_out = static_cast<long>(std::floor(duration / settings.output_step + 1e-9));
   result.samples.reserve(n_out + 1);
-  bool ok = true;
-  result.samples.push_back(make_sample(model, data, road, 0.0, z0, z0_dot, &ok));
-  if (!ok) return fail("evaluation of the initial state", CV_RHSFUNC_FAIL, 0);
+  EvaluationStatus status = EvaluationStatus::kOk;
+  result.samples.push_back(make_sample(model, data, road, 0.0, z0, z0_dot, &status));
+  if (status != EvaluationStatus::kOk) {
+    ctx.last_status = status;
+    return fail("evaluation of the initial state", CV_RHSFUNC_FAIL, 0);
+  }
   std::array<bool, vehicle::kNumCorners> in_contact;
   for (int i = 0; i < vehicle::kNumCorners; ++i)
     in_contact[i] = result.samples.back().tyre_force[i] > 0.0;
@@ -217,16 +313,23 @@ SimulationResult simulate(const VehicleModel& model, const vehicle::RoadInput& r
     return fail("CVodeSetStopTime", flag, 0);
   long k = 1;
   double t = 0.0;
-  const double eps = 1e-12;
-  auto restart = [&](double at) {
-    ++restarts;
-    return CVodeReInit(cv.memory, at, cv.y);
+  // A return at a stop or output time lands on it to round-off. A root return lands anywhere;
+  // one within a few ulps of an output or break time must count as reaching it, since CVODE
+  // cannot restart towards a time that close (CV_TOO_CLOSE, or CV_ILL_INPUT for tstop <= t).
+  const double eps = 1e-12, eps_root = 8 * std::numeric_limits<double>::epsilon();
+  auto near = [](double a, double b, double tol) {
+    return std::abs(a - b) <= tol * std::max(1.0, std::abs(b));
   };
   while (k <= n_out) {
     const double t_out = k * settings.output_step;
     const double t_break = breaks[next_break];
     const double target = std::min(t_out, t_break);
     flag = CVode(cv.memory, target, cv.y, &t, CV_NORMAL);
+    if (flag < 0) return fail("CVode", flag, t);
+    // A contact transition (root), an output time and a breakpoint may coincide: each is handled
+    // at the same t, and one restart covers the root and the breakpoint.
+    bool must_restart = false;
+    const double tol = flag == CV_ROOT_RETURN ? eps_root : eps;
     if (flag == CV_ROOT_RETURN) {
       ++roots;
       std::array<int, vehicle::kNumCorners> which{};
@@ -235,16 +338,15 @@ SimulationResult simulate(const VehicleModel& model, const vehicle::RoadInput& r
         if (which[i] < 0 && in_contact[i]) ++result.contact_losses;
         if (which[i] != 0) in_contact[i] = which[i] > 0;
       }
-      if ((flag = restart(t)) != CV_SUCCESS) return fail("CVodeReInit", flag, t);
-      if ((flag = CVodeSetStopTime(cv.memory, t_break)) != CV_SUCCESS)
-        return fail("CVodeSetStopTime", flag, t);
-      continue;
+      must_restart = true;
     }
-    if (flag < 0) return fail("CVode", flag, t);
-    if (std::abs(t - t_out) <= eps * std::max(1.0, t_out)) {
+    if (near(t, t_out, tol)) {
       const Eigen::Map<const GenVec> z(yv), z_dot(yv + kDof);
-      result.samples.push_back(make_sample(model, data, road, t_out, z, z_dot, &ok));
-      if (!ok) return fail("evaluation of an output sample", CV_RHSFUNC_FAIL, t);
+      result.samples.push_back(make_sample(model, data, road, t_out, z, z_dot, &status));
+      if (status != EvaluationStatus::kOk) {
+        ctx.last_status = status;
+        return fail("evaluation of an output sample", CV_RHSFUNC_FAIL, t);
+      }
       ++k;
       if (progress && !progress(t_out, duration)) {
         result.error = "cancelled";
@@ -252,14 +354,20 @@ SimulationResult simulate(const VehicleModel& model, const vehicle::RoadInput& r
         return result;
       }
     }
-    if (std::abs(t - t_break) <= eps * std::max(1.0, t_break)) {
+    if (near(t, t_break, tol)) {
       if (++next_break >= breaks.size()) break;
-      if ((flag = restart(t)) != CV_SUCCESS) return fail("CVodeReInit", flag, t);
+      must_restart = true;
+    }
+    if (must_restart) {
+      // CVodeReInit resets CVODE's counters: keep those of the segment that ends here.
+      earlier = read_statistics(cv.memory, earlier, restarts, roots);
+      ++restarts;
+      if ((flag = CVodeReInit(cv.memory, t, cv.y)) != CV_SUCCESS) return fail("CVodeReInit", flag, t);
       if ((flag = CVodeSetStopTime(cv.memory, breaks[next_break])) != CV_SUCCESS)
         return fail("CVodeSetStopTime", flag, t);
     }
   }
-  result.statistics = read_statistics(cv.memory, restarts, roots);
+  result.statistics = read_statistics(cv.memory, earlier, restarts, roots);
   result.time_reached = t;
   result.ok = true;
   return result;

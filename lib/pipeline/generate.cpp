@@ -147,11 +147,15 @@ void check_vehicle_assembles(const io::LoadedVehicle& vehicle) {
                           "the suspension mechanism does not assemble at the design position",
                           "the given hardpoints", "hardpoints whose links close (docs/model.md)");
   const multibody::StaticEquilibrium eq = multibody::solve_static_equilibrium(model, data);
-  if (!eq.converged)
+  if (!eq.converged) {
+    // %.3g, not std::to_string: a residual of 5e-8 N must not read "0.000000 N".
+    char got[120];
+    std::snprintf(got, sizeof got, "force residual %.3g N after %d Newton iterations",
+                  eq.force_residual, eq.iterations);
     throw io::ConfigError(vehicle.path, 0, "(vehicle)",
                           "no static equilibrium on a flat road within the suspension's travel",
-                          "force residual " + std::to_string(eq.force_residual) + " N",
-                          "springs and tyres that carry the vehicle's weight");
+                          got, "springs and tyres that carry the vehicle's weight");
+  }
 }
 
 GenerateSummary generate_reference_dataset(const io::LoadedVehicle& vehicle,
@@ -204,7 +208,17 @@ GenerateSummary generate_reference_dataset(const io::LoadedVehicle& vehicle,
   };
   auto worker = [&]() {
     for (std::size_t k = next++; k < selected.size(); k = next++) {
-      summary.runs[k] = run_one(model, vehicle, sensors, scenarios, *selected[k], options);
+      try {
+        summary.runs[k] = run_one(model, vehicle, sensors, scenarios, *selected[k], options);
+      } catch (const std::exception& e) {
+        // Whatever goes wrong in one run (bad_alloc, an error of a lower layer) fails that run
+        // only: an exception escaping a worker thread would terminate the process.
+        RunOutcome& out = summary.runs[k];
+        out.id = selected[k]->id;
+        out.path = reference_path(options.output_dir, out.id);
+        out.status = RunStatus::kFailed;
+        out.reason = std::string("unexpected error: ") + e.what();
+      }
       report(summary.runs[k]);
     }
   };
@@ -241,12 +255,9 @@ std::string format_summary(const GenerateSummary& s) {
                   sim, wall, wall > 0 ? sim / wall : 0.0, residual, losing);
     out += line;
   }
-  for (const auto& r : s.runs) {
-    if (r.status == RunStatus::kFailed) {
-      std::snprintf(line, sizeof line, "FAILED %s: %s\n", r.id.c_str(), r.reason.c_str());
-      out += line;
-    }
-  }
+  // One line per failed run, in scenario-file order, whatever the length of its reason.
+  for (const auto& r : s.runs)
+    if (r.status == RunStatus::kFailed) out += "FAILED " + r.id + ": " + r.reason + "\n";
   return out;
 }
 

@@ -105,3 +105,33 @@ have_python_modules() {
     "$PY" -c "import $m" >/dev/null 2>&1 || return 1
   done
 }
+
+# check_h5_status_complete <dir> <label>: with h5py, every <dir>/*.h5 has the root attribute
+# status = "complete" and, if it has /truth/z, 7 columns there; fails naming each bad file.
+# Without h5py prints a NOTE and returns 0 (the callers also check with mbsim summary).
+check_h5_status_complete() {
+  local dir="$1" label="$2"
+  if ! have_python_modules h5py; then
+    echo "NOTE: $PY with h5py not available: $label: status attributes checked by mbsim summary only"
+    return 0
+  fi
+  "$PY" - "$dir" "$label" <<'PYEOF' || exit 1
+import sys
+from pathlib import Path
+
+import h5py
+
+bad = []
+for p in sorted(Path(sys.argv[1]).glob("*.h5")):
+    with h5py.File(p, "r") as f:
+        s = f.attrs.get("status")
+        s = s.decode() if isinstance(s, bytes) else s
+        if s != "complete":
+            bad.append(f"{p.name}: status {s!r}, expected 'complete'")
+        if "truth/z" in f and f["truth/z"].shape[1] != 7:
+            bad.append(f"{p.name}: /truth/z shape {f['truth/z'].shape}, expected [N, 7]")
+for b in bad:
+    print(f"FAIL: {sys.argv[2]}: " + b, file=sys.stderr)
+sys.exit(1 if bad else 0)
+PYEOF
+}

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # cli_interrupt: `mbsim generate` killed with SIGKILL part-way leaves only complete *.h5 files
 # (partial output stays in *.h5.tmp); a rerun skips the files written before the kill, leaves
-# them untouched, and completes the rest.
+# them untouched, and completes the rest; the files, both those complete at the kill and those
+# written by the rerun (the runs in progress at the kill among them), equal those of an
+# uninterrupted run in every dataset and attribute except the wall time (/solver@wall_time_s).
 #
 # Instead of scenarios/paper.yaml (72 runs of 5 s) this uses a 24-run matrix of 2 s runs written
 # here, so the test takes a few seconds. The kill comes when at least 2 files are complete (polled),
@@ -9,6 +11,7 @@
 # if the run finished before the kill anyway, the runs are made longer and the test retries.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh" "$@"
+source "$(dirname "${BASH_SOURCE[0]}")/h5_compare.sh"
 
 readonly TOTAL=24
 OUT=$TMP/out
@@ -82,30 +85,22 @@ expect_rc 0 "$RC" "mbsim summary after SIGKILL (every *.h5 must be complete)" "$
 expect_contains "$(cat "$TMP/summary/stdout")" "$killed_with file(s), 0 unreadable or incomplete" \
   "mbsim summary after SIGKILL"
 
-if have_python_modules h5py; then
-  "$PY" - "$OUT" <<'PYEOF'
-import sys
-from pathlib import Path
-
-import h5py
-
-bad = []
-for p in sorted(Path(sys.argv[1]).glob("*.h5")):
-    with h5py.File(p, "r") as f:
-        s = f.attrs.get("status")
-        s = s.decode() if isinstance(s, bytes) else s
-        if s != "complete":
-            bad.append(f"{p.name}: status {s!r}, expected 'complete'")
-for b in bad:
-    print("FAIL: interrupt: after SIGKILL: " + b, file=sys.stderr)
-sys.exit(1 if bad else 0)
-PYEOF
-else
-  echo "NOTE: $PY with h5py not available: status attributes checked by mbsim summary only"
-fi
+check_h5_status_complete "$OUT" "interrupt: after SIGKILL"
 
 declare -A inode_of
 for f in "$OUT"/*.h5; do inode_of[$f]=$(stat -c '%i' "$f"); done
+
+# Scenario ids complete at the kill, and those whose file was being written (a *.h5.tmp:
+# <id>.<pid>.<n>.h5.tmp, or <id>.h5.tmp from writers before per-writer names).
+complete_at_kill=()
+for f in "$OUT"/*.h5; do complete_at_kill+=("$(basename "$f" .h5)"); done
+in_progress_at_kill=()
+for f in "$OUT"/*.h5.tmp; do
+  [[ -e $f ]] || continue
+  base=$(basename "$f" .h5.tmp)
+  [[ $base =~ ^(.*)\.[0-9]+\.[0-9]+$ ]] && base=${BASH_REMATCH[1]}
+  in_progress_at_kill+=("$base")
+done
 
 note "rerun to completion"
 run_capture "$TMP/rerun" "$MBSIM" generate "${GEN_ARGS[@]}"
@@ -128,4 +123,26 @@ run_capture "$TMP/summary" "$MBSIM" summary "$OUT"
 expect_rc 0 "$RC" "mbsim summary after the rerun" "$TMP/summary"
 expect_contains "$(cat "$TMP/summary/stdout")" "$TOTAL file(s), 0 unreadable or incomplete" "mbsim summary after the rerun"
 
-echo "cli_interrupt: ok ($killed_with of $TOTAL complete at the kill)"
+# The same files as an uninterrupted run: a sample of ids (to keep the test short) of up to 2
+# files complete at the kill and up to 3 written by the rerun, those in progress at the kill first.
+sample=("${complete_at_kill[@]:0:2}")
+rest=("${in_progress_at_kill[@]}")
+for f in "$OUT"/*.h5; do
+  id=$(basename "$f" .h5)
+  [[ " ${complete_at_kill[*]} " == *" $id "* || " ${rest[*]} " == *" $id "* ]] || rest+=("$id")
+done
+sample+=("${rest[@]:0:3}")
+CLEAN=$TMP/clean
+clean_args=(--vehicle "$ROOT/configs/vehicle.yaml" --sensors "$ROOT/configs/sensors.yaml"
+  --scenarios "$SCN" --out "$CLEAN" --jobs 2 --quiet)
+for id in "${sample[@]}"; do clean_args+=(--only "$id"); done
+note "uninterrupted run of ${sample[*]}"
+run_capture "$TMP/clean_run" "$MBSIM" generate "${clean_args[@]}"
+expect_rc 0 "$RC" "mbsim generate (uninterrupted run of the sample)" "$TMP/clean_run"
+for id in "${sample[@]}"; do
+  [[ -f $CLEAN/$id.h5 ]] || fail "uninterrupted run: $CLEAN/$id.h5 was not written"
+  same_reference_file "$OUT/$id.h5" "$CLEAN/$id.h5" "$id (killed run + rerun vs uninterrupted run)"
+done
+
+echo "cli_interrupt: ok ($killed_with of $TOTAL complete at the kill, ${#in_progress_at_kill[@]} in progress;" \
+  "${#sample[@]} files equal to an uninterrupted run's)"

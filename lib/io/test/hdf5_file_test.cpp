@@ -41,6 +41,14 @@ class Hdf5FileTest : public ::testing::Test {
     fs::remove_all(folder_, ec);
   }
   std::string path(const std::string& name) const { return (folder_ / name).string(); }
+  /// The names of the *.tmp files anywhere below the test folder.
+  std::vector<std::string> temp_files() const {
+    std::vector<std::string> found;
+    for (const auto& entry : fs::recursive_directory_iterator(folder_)) {
+      if (entry.path().extension() == ".tmp") found.push_back(entry.path().filename().string());
+    }
+    return found;
+  }
 
   fs::path folder_;
 };
@@ -261,7 +269,10 @@ TEST_F(Hdf5FileTest, FinalFileAppearsOnlyAtCommit) {
   const std::string file = path("sub/folder/run.h5");  // missing folders are created
   Hdf5Writer out(file);
   EXPECT_EQ(out.final_path(), file);
-  EXPECT_EQ(out.temp_path(), file + ".tmp");
+  // "<stem>.<pid>.<n><ext>.tmp" beside the final file (docs/hdf5.md, "Temporary file names").
+  const std::string prefix = path("sub/folder/run.") + std::to_string(::getpid()) + ".";
+  EXPECT_EQ(out.temp_path().rfind(prefix, 0), 0u) << out.temp_path();
+  EXPECT_EQ(out.temp_path().substr(out.temp_path().size() - 7), ".h5.tmp") << out.temp_path();
   out.set_format(kFormat, kVersion);
   out.write_table("/truth/z", sample_table(10));
   EXPECT_FALSE(fs::exists(file));
@@ -269,7 +280,7 @@ TEST_F(Hdf5FileTest, FinalFileAppearsOnlyAtCommit) {
   out.commit();
   EXPECT_TRUE(out.committed());
   EXPECT_TRUE(fs::exists(file));
-  EXPECT_FALSE(fs::exists(file + ".tmp"));
+  EXPECT_FALSE(fs::exists(out.temp_path()));
   Hdf5Reader(file).require_format(kFormat, kVersion);
   // A committed writer takes no more calls.
   EXPECT_NE(error_of([&] { out.write_text("/late", "x"); }).find("already committed"),
@@ -287,7 +298,7 @@ TEST_F(Hdf5FileTest, AbandonedWriterLeavesOldFileByteIdentical) {
     EXPECT_TRUE(fs::exists(out.temp_path()));
     // Destroyed without commit, as when a simulation throws.
   }
-  EXPECT_FALSE(fs::exists(file + ".tmp"));
+  EXPECT_EQ(temp_files(), std::vector<std::string>{});
   EXPECT_EQ(file_bytes(file), before);
   Hdf5Reader(file).require_format(kFormat, kVersion);
 }
@@ -297,7 +308,7 @@ TEST_F(Hdf5FileTest, CommitReplacesOlderFile) {
   write_valid_file(file, 10);
   write_valid_file(file, 20);
   EXPECT_EQ(Hdf5Reader(file).read_table("/truth/z").rows, 20u);
-  EXPECT_FALSE(fs::exists(file + ".tmp"));
+  EXPECT_EQ(temp_files(), std::vector<std::string>{});
 }
 
 TEST_F(Hdf5FileTest, SameContentGivesSameBytes) {
@@ -467,7 +478,7 @@ TEST_F(Hdf5FileTest, ReadOnlyFolderGivesClearError) {
   fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec);
   const std::string file = (locked / "run.h5").string();
   const std::string message = error_of([&] { Hdf5Writer out(file); });
-  EXPECT_NE(message.find(file + ".tmp"), std::string::npos) << message;
+  EXPECT_NE(message.find((locked / "run.").string()), std::string::npos) << message;
   EXPECT_NE(message.find("cannot create the temporary file"), std::string::npos) << message;
   EXPECT_NE(message.find("Permission denied"), std::string::npos) << message;
   EXPECT_FALSE(fs::exists(file));

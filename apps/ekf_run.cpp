@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   app.add_option("--imu-noise-scale", options.noise.imu, "scale of the IMU noise only")->capture_default_str();
   app.add_option("--deflection-noise-scale", options.noise.deflection, "scale of the deflection noise only")->capture_default_str();
   app.add_option("--paper", paper, "the paper's numbers")->capture_default_str();
-  app.add_option("-j,--jobs", options.jobs, "files in parallel")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("-j,--jobs", options.jobs, "files in parallel")->capture_default_str()->check(apps::at_least(1));
   app.add_flag("--allow-model-mismatch", allow_mismatch, "use a tuning made for another model file");
   auto* crv = app.add_option("--contact-rate-variance", contact_rate_variance,
                              "override sigma^2(zr_dot) of the tuning, the Q entries of the contact-point "
@@ -62,9 +62,18 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", quiet, "no progress line");
   if (const int status = apps::parse_command_line(app, "ekf-run", argc, argv); status >= 0) return status;
   try {
-    for (double s : {noise_scale, options.noise.imu, options.noise.deflection})
-      if (!(s >= 0.0) || !std::isfinite(s))
-        throw std::invalid_argument("noise scales must be finite and >= 0 (got " + std::to_string(s) + ")");
+    const std::pair<const char*, double> scales[] = {{"--noise-scale", noise_scale},
+                                                     {"--imu-noise-scale", options.noise.imu},
+                                                     {"--deflection-noise-scale", options.noise.deflection}};
+    for (const auto& [flag, s] : scales)
+      if (!(s >= 0.0) || !std::isfinite(s)) {
+        char got[32];
+        std::snprintf(got, sizeof got, "%g", s);
+        throw std::invalid_argument(std::string(flag) + ": must be a finite number >= 0 (got " + got + ")");
+      }
+    // The paper's tables are printed at the end: a malformed file is an error now (G5).
+    const io::PaperTables paper_tables = io::PaperTables::load(paper);
+    pipeline::check_paper_tables_10_11(paper_tables);
     options.noise.imu *= noise_scale;
     options.noise.deflection *= noise_scale;
     const io::ReducedModelFile model_file = io::read_reduced_model_file(model_path);
@@ -74,6 +83,8 @@ int main(int argc, char** argv) {
     options.inputs = pipeline::expand_inputs(inputs);
     options.estimators = estimator == "both" ? std::vector<std::string>{"imu", "imu+deflection"}
                                              : std::vector<std::string>{estimator};
+    // An estimator the tuning file lacks, named with the file and its line (G15).
+    for (const std::string& name : options.estimators) (void)io::find_estimator(tuning, name);
     options.model_hash = model_file.hash;
     options.tuning_hash = tuning.hash;
     options.write_files = !no_files;
@@ -86,13 +97,18 @@ int main(int argc, char** argv) {
     options.show_progress = !quiet && isatty(STDERR_FILENO);
     const pipeline::EkfRunSummary summary =
         pipeline::run_estimators(model, tuning.parameters, options, &std::cerr);
-    std::cout << pipeline::format_tables_10_11(summary, paper);
+    std::cout << pipeline::format_tables_10_11(summary, paper_tables);
     std::printf("ekf-run: %zu estimator runs (%d failed, %d reused from existing files) in %.2f s wall; "
                 "filter %.1fx faster than real time per core\n",
                 summary.runs.size(), summary.failed(), summary.skipped(), summary.wall_time,
                 summary.real_time_factor());
+    // Each failed run on stdout (after the summary) and on stderr (where errors are looked for).
+    std::fflush(stdout);
     for (const auto& r : summary.runs)
-      if (!r.ok) std::printf("FAILED %s %s: %s\n", r.estimator.c_str(), r.id.c_str(), r.error.c_str());
+      if (!r.ok) {
+        std::printf("FAILED %s %s: %s\n", r.estimator.c_str(), r.id.c_str(), r.error.c_str());
+        std::cerr << "ekf-run: FAILED " << r.estimator << " " << r.id << ": " << r.error << "\n";
+      }
     return summary.failed() == 0 ? 0 : 1;
   } catch (const io::ConfigError& e) {
     std::cerr << "ekf-run: " << e.what() << "\n";

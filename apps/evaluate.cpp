@@ -57,7 +57,10 @@ int main(int argc, char** argv) {
   if (const int status = apps::parse_command_line(app, "evaluate", argc, argv); status >= 0) return status;
   try {
     if (*rep) {
-      const pipeline::Report r = pipeline::build_report(report, &std::cerr);
+      // The output folder first (a file in the way, a read-only folder fail here, exit 1), then
+      // the results; the progress lines go to stdout, so that an error is the only line on stderr.
+      io::ensure_writable_folder(out_dir, "--out");
+      const pipeline::Report r = pipeline::build_report(report, &std::cout);
       pipeline::write_report(r, out_dir);
       std::cout << r.markdown();
       const auto problems = pipeline::check_report_keys(r.json(), report.paper_path);

@@ -1,6 +1,7 @@
 // fitmodel: the reduced-order 7-dof ride model fitted from the multibody model (paper section 3).
 //   fitmodel fit       coefficients -> models/reduced.yaml (+ samples CSV for scripts/plot_fit.py)
 //   fitmodel openloop  the reduced model against every reference run: the paper's Table 6
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -66,7 +67,17 @@ int main(int argc, char** argv) {
   fit->add_option("--constraint-roll", options.constraint_roll, "f* domain half-width of roll [rad]")->capture_default_str();
   fit->add_option("--constraint-pitch", options.constraint_pitch, "f* domain half-width of pitch [rad]")->capture_default_str();
   fit->add_option("--constraint-wheel", options.constraint_wheel, "f* domain half-width of z_i [m]")->capture_default_str();
-  fit->add_option("--seed", options.seed, "seed of the f* samples")->capture_default_str();
+  fit->add_option("--seed", options.seed, "seed of the f* samples")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            // CLI11 would wrap "-1" to 2^64 - 1: only decimal digits (G13).
+            const bool digits = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
+              return c >= '0' && c <= '9';
+            });
+            return digits ? "" : "expected an unsigned 64-bit decimal integer (got " + text + ")";
+          },
+          "UINT64"));
 
   auto* ol = app.add_subcommand(
       "openloop",
@@ -84,7 +95,7 @@ int main(int argc, char** argv) {
   ol->add_option("--data", ol_options.data_dir, "folder of reference files")->capture_default_str();
   ol->add_option("-o,--out", ol_options.output_dir, "output folder")->capture_default_str();
   ol->add_option("--paper", paper_path, "the paper's numbers")->capture_default_str();
-  ol->add_option("-j,--jobs", ol_options.jobs, "runs in parallel")->capture_default_str()->check(CLI::PositiveNumber);
+  ol->add_option("-j,--jobs", ol_options.jobs, "runs in parallel")->capture_default_str()->check(apps::at_least(1));
   ol->add_flag("--allow-vehicle-mismatch", allow_mismatch, "use a model fitted from another vehicle config");
   ol->add_flag("--no-trajectories", no_trajectories, "do not write per-run open-loop files");
 
@@ -119,8 +130,10 @@ int main(int argc, char** argv) {
         p.constraint_rms = r.constraint_rms;
         p.constraint_max = r.constraint_max;
       }
-      io::write_reduced_model_file(model_path, result.parameters, prov);
+      // The samples first: the model is what the next stage reads, so it is written last and
+      // only if everything before it succeeded (G11).
       if (!samples_path.empty()) write_samples_csv(samples_path, result);
+      io::write_reduced_model_file(model_path, result.parameters, prov);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::printf("fitmodel: wrote %s (vehicle hash %s) in %.2f s\n", model_path.c_str(), vehicle.hash.c_str(), wall);
       std::printf("%-6s %10s %10s %10s %10s %12s %12s\n", "corner", "dl_st [m]", "a_i [m]", "b_i [m]", "MR_st",
@@ -140,6 +153,8 @@ int main(int argc, char** argv) {
         std::cerr << "fitmodel: warning: " << model_path << " was fitted to another vehicle config than "
                   << vehicle_path << " (--allow-vehicle-mismatch)\n";
       ol_options.write_trajectories = !no_trajectories;
+      // The paper's Table 6 is printed at the end: a malformed file is an error now (G5).
+      pipeline::check_paper_table6(paper_path);
       const reduced::ReducedModel model(file.parameters);
       const auto t0 = std::chrono::steady_clock::now();
       const pipeline::Table6 table = pipeline::run_open_loop_validation(model, ol_options);

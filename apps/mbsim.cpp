@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -45,6 +46,13 @@ int corner_index(const std::string& name) {
   for (int i = 0; i < vehicle::kNumCorners; ++i)
     if (name == vehicle::kCornerNames[i]) return i;
   throw std::invalid_argument("--corner: expected one of FL, FR, RL, RR (got " + name + ")");
+}
+
+/// A flag's value as the user would write it: "0.1", "nan", "inf".
+std::string number_text(double value) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", value);
+  return b;
 }
 
 int run_summary(const std::string& folder) {
@@ -272,6 +280,8 @@ int main(int argc, char** argv) {
       return summary.count(pipeline::RunStatus::kFailed) == 0 ? 0 : kExitRunFailed;
     }
     if (*stat) {
+      if (!std::isfinite(speed))
+        throw std::invalid_argument("--speed: must be a finite number (got " + number_text(speed) + ")");
       const io::LoadedVehicle vehicle = io::load_vehicle(vehicle_path);
       pipeline::check_vehicle_assembles(vehicle);
       const multibody::VehicleModel model(vehicle.parameters);
@@ -284,7 +294,9 @@ int main(int argc, char** argv) {
     }
     if (*kin) {
       const int index = corner_index(corner);
-      if (!(travel_min < travel_max)) throw std::invalid_argument("--min must be below --max");
+      if (!(travel_min < travel_max))
+        throw std::invalid_argument("--min: must be below --max (got --min " + number_text(travel_min) +
+                                    ", --max " + number_text(travel_max) + ")");
       const io::LoadedVehicle vehicle = io::load_vehicle(vehicle_path);
       pipeline::check_vehicle_assembles(vehicle);
       const multibody::VehicleModel model(vehicle.parameters);

@@ -37,8 +37,8 @@ int main(int argc, char** argv) {
   app.add_option("--data", data, "folder of reference files")->capture_default_str();
   app.add_option("-o,--out", out_path, "tuning file to write")->capture_default_str();
   app.add_option("--calibration-runs", calibration, "scenario ids to calibrate on (default: every --calibration-every-th run)");
-  app.add_option("--calibration-every", every, "calibrate on every N-th run of the sorted folder")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--calibration-offset", offset, "first run of the every-N-th selection")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--calibration-every", every, "calibrate on every N-th run of the sorted folder")->capture_default_str()->check(apps::at_least(1));
+  app.add_option("--calibration-offset", offset, "first run of the every-N-th selection")->capture_default_str()->check(apps::at_least(0));
   app.add_option("--zcg-variance", options.zcg_dummy_variance, "variance of the z_CG dummy measurement [m^2]")->capture_default_str();
   app.add_option("--zr-variance", options.zr_dummy_variance, "variance of the contact-height dummies [m^2]")->capture_default_str();
   app.add_option("--p0-position", options.initial_variance_position, "initial variance of positions")->capture_default_str();
@@ -46,9 +46,18 @@ int main(int argc, char** argv) {
   app.add_option("--iterations", options.search_iterations, "golden-section iterations")->capture_default_str();
   app.add_option("--decades", options.search_decades, "search eq64 * 10^[-d, d]")->capture_default_str();
   app.add_flag("--no-optimise", no_optimise, "keep sigma^2(zr_dot) of eq. 64");
-  app.add_option("-j,--jobs", options.jobs, "runs in parallel")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("-j,--jobs", options.jobs, "runs in parallel")->capture_default_str()->check(apps::at_least(1));
   if (const int status = apps::parse_command_line(app, "tuneq", argc, argv); status >= 0) return status;
   options.optimise = !no_optimise;
+  // Bad flags before any file is read.
+  std::string bad_flag = options.validate();
+  for (std::size_t k = 0; k < calibration.size() && bad_flag.empty(); ++k)
+    if (std::find(calibration.begin(), calibration.begin() + k, calibration[k]) != calibration.begin() + k)
+      bad_flag = "--calibration-runs: " + calibration[k] + " given twice";
+  if (!bad_flag.empty()) {
+    std::cerr << "tuneq: " << bad_flag << "\n";
+    return apps::kExitBadInput;
+  }
   try {
     const auto t0 = std::chrono::steady_clock::now();
     const io::ReducedModelFile model_file = io::read_reduced_model_file(model_path);

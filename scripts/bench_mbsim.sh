@@ -1,12 +1,25 @@
 #!/usr/bin/env bash
 # Benchmark of `mbsim generate`: Google Benchmark figures for one run (real-time factor per
-# core), then the whole 72-run paper dataset with --jobs 2 timed by /usr/bin/time -v (wall time,
-# peak memory). Writes into a temporary folder; prints a summary.
+# core), then the whole 72-run paper dataset with --jobs $JOBS (default 2) timed by
+# /usr/bin/time -v (wall time, peak memory). Writes into a temporary folder; prints a summary.
+#
+#   [BUILD_DIR=build] [JOBS=2] scripts/bench_mbsim.sh
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
+# shellcheck source-path=SCRIPTDIR source=lib/common.sh
+source "$root/scripts/lib/common.sh"
+readonly TAG=bench_mbsim
+case "${1-}" in
+  "") ;;
+  -h | --help) sed -n '2,6p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  *) rs_usage_die "$TAG" "unknown argument '$1' (it takes none: BUILD_DIR and JOBS come from the environment)" ;;
+esac
 build=${BUILD_DIR:-$root/build}
 jobs=${JOBS:-2}
-[ -x "$build/apps/mbsim" ] || { echo "bench_mbsim: build first (./scripts/test.sh or cmake --build build)" >&2; exit 2; }
+rs_is_positive_int "$jobs" || rs_bad_input_die "$TAG" "JOBS expects a positive integer, got '$jobs'"
+for exe in "$build/apps/mbsim" "$build/benchmarks/bench_mbsim"; do
+  [ -x "$exe" ] || rs_bad_input_die "$TAG" "$exe: not found (BUILD_DIR=$build; build first: ./scripts/test.sh or cmake --build build)"
+done
 "$build/benchmarks/bench_mbsim" --benchmark_counters_tabular=true
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT

@@ -38,25 +38,28 @@ TARGETS=("${ALL_TARGETS[@]}")
 BUILD=1
 REPLAY_ONLY=0
 
-usage() {
-  sed -n '2,23p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2
-  exit 2
+# shellcheck source-path=SCRIPTDIR source=lib/common.sh
+source "$ROOT/scripts/lib/common.sh"
+readonly TAG=fuzz.sh
+
+usage() {  # the header comment above, without the shebang and the code
+  sed -n '2,22p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 while (($#)); do
   case $1 in
-    --seconds) SECONDS_PER_TARGET=${2:?}; shift 2 ;;
-    --jobs) JOBS=${2:?}; shift 2 ;;
-    --targets) read -r -a TARGETS <<<"${2:?}"; shift 2 ;;
+    --seconds) rs_need_value "$TAG" "$1" $#; SECONDS_PER_TARGET=$2; shift 2 ;;
+    --jobs) rs_need_value "$TAG" "$1" $#; JOBS=$2; shift 2 ;;
+    --targets) rs_need_value "$TAG" "$1" $#; read -r -a TARGETS <<<"$2"; shift 2 ;;
     --no-build) BUILD=0; shift ;;
     --replay-only) REPLAY_ONLY=1; shift ;;
-    -h | --help) usage ;;
-    *) echo "fuzz.sh: unknown argument '$1'" >&2; usage ;;
+    -h | --help) usage; exit 0 ;;
+    *) rs_usage_die "$TAG" "unknown argument '$1'" ;;
   esac
 done
-[[ $SECONDS_PER_TARGET =~ ^[0-9]+$ && $SECONDS_PER_TARGET -gt 0 ]] || { echo "fuzz.sh: --seconds must be a positive integer" >&2; exit 2; }
-[[ $JOBS =~ ^[0-9]+$ && $JOBS -gt 0 ]] || { echo "fuzz.sh: --jobs must be a positive integer" >&2; exit 2; }
+rs_require_positive_int "$TAG" --seconds "$SECONDS_PER_TARGET"
+rs_require_positive_int "$TAG" --jobs "$JOBS"
 for t in "${TARGETS[@]}"; do
-  [[ " ${ALL_TARGETS[*]} " == *" $t "* ]] || { echo "fuzz.sh: unknown target '$t' (targets: ${ALL_TARGETS[*]})" >&2; exit 2; }
+  [[ " ${ALL_TARGETS[*]} " == *" $t "* ]] || rs_usage_die "$TAG" "--targets: unknown target '$t' (targets: ${ALL_TARGETS[*]})"
 done
 
 if ((BUILD)); then

@@ -10,12 +10,18 @@ later, the rear: they look like a ride but mean nothing physically.
                                   [--status complete|writing|none]
 
 --status none leaves the status attribute out (a file whose writer died); it and any other
-status than "complete" exist to test the readers' checks. Run with Debian's /usr/bin/python3.
+status than "complete" exist to test the readers' checks. A usage error is one line
+`make_fake_reference: <message> (see --help)`, exit 2; a failed write exits 1. Run with Debian's
+/usr/bin/python3.
 """
 
-import argparse
+import math
 import os
 import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent / "lib"))
+import cli  # noqa: E402  (scripts/lib/cli.py)
 
 try:
     import h5py
@@ -24,6 +30,7 @@ except ImportError as missing:
     sys.exit(f"make_fake_reference: {missing}: run with Debian's /usr/bin/python3 "
              "(scripts/install_deps.sh installs python3-h5py, python3-numpy)")
 
+TOOL = "make_fake_reference"
 TRUTH_RATE_HZ = 1000.0
 SENSOR_RATE_HZ = 250.0
 CORNERS = ("FL", "FR", "RL", "RR")
@@ -177,7 +184,7 @@ def write_file(path, scenario_id, seed, duration, status):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser = cli.ArgumentParser(tool=TOOL, description=__doc__.split("\n\n")[0])
     parser.add_argument("output", help="file to write (.h5); written beside as .tmp, then renamed")
     parser.add_argument("--scenario-id", default="fake_bump_v7.5_h0.05_l1.25_both")
     parser.add_argument("--seed", type=int, default=7, help="numpy seed (default 7)")
@@ -185,18 +192,17 @@ def main():
     parser.add_argument("--status", default="complete",
                         help='root "status" attribute; "none" leaves it out (default complete)')
     args = parser.parse_args()
-    if not args.duration > 0.0:
-        parser.error(f"--duration must be > 0, got {args.duration}")
+    if not (math.isfinite(args.duration) and args.duration > 0.0):
+        parser.error(f"--duration expects a finite number > 0, got {args.duration:g}")
     if args.seed < 0:
-        parser.error(f"--seed must be >= 0, got {args.seed}")
+        parser.error(f"--seed expects an integer >= 0, got {args.seed}")
 
     tmp = args.output + ".tmp"
     try:
         write_file(tmp, args.scenario_id, args.seed, args.duration, args.status)
         os.replace(tmp, args.output)
     except OSError as error:
-        print(f"make_fake_reference: {args.output}: {error}", file=sys.stderr)
-        return 1
+        return cli.fail(TOOL, args.output, error, cli.EXIT_WRITE_FAILED)
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)

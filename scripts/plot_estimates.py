@@ -30,7 +30,8 @@ attributes imu_noise_scale, deflection_noise_scale and tuning_overrides, e.g. "i
 
 On bad input it prints one line, `plot_estimates: <file>: <what is wrong>`, and exits 2 (missing
 or unreadable file, wrong format or version, status not "complete", missing dataset or column,
-a scenario_id that differs from the reference's, a unit that differs). The PNG is written as
+a scenario_id that differs from the reference's, a unit that differs); a usage error is one line
+`plot_estimates: <message> (see --help)`, exit 2; a failed write exits 1. The PNG is written as
 <out>.tmp and renamed. Axis labels come from the datasets' `units` attributes. Run with Debian's
 /usr/bin/python3 (python3-h5py, python3-matplotlib, python3-numpy).
 """
@@ -40,6 +41,9 @@ import os
 import re
 import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent / "lib"))
+import cli  # noqa: E402  (scripts/lib/cli.py)
 
 try:
     import h5py
@@ -54,7 +58,6 @@ except ImportError as missing:
              "(scripts/install_deps.sh installs python3-h5py, python3-matplotlib, python3-numpy)")
 
 TOOL = "plot_estimates"
-EXIT_BAD_INPUT = 2
 CORNERS = ("FL", "FR", "RL", "RR")
 REFERENCE = {"format": "ridesense-reference", "version": 1, "group": "truth"}
 ESTIMATE = {"format": "ridesense-estimate", "version": 2, "group": "estimate"}
@@ -441,14 +444,16 @@ def parse_span(value):
 
 
 def main():
-    parser = argparse.ArgumentParser(
+    parser = cli.ArgumentParser(
+        tool=TOOL,
         description="Plot EKF estimate files of one run against its reference: pitch, roll, "
                     "suspension deflection, contact-point height and loaded radius "
                     "(the paper's Figs. 8-15 and 19-21).",
         epilog="Example: plot_estimates.py data/reference/bump_v10.0_h0.10_l1.00_left.h5 "
                "results/baseline/imu/bump_v10.0_h0.10_l1.00_left.h5 "
                "results/baseline/imu+deflection/bump_v10.0_h0.10_l1.00_left.h5 --errors "
-               "-o fig.png. Bad input: one line on stderr naming the file, exit 2.")
+               "-o fig.png. Bad input: one line on stderr naming the file, exit 2 (a failed write: "
+               "exit 1).")
     parser.add_argument("reference", help="reference file (HDF5) written by mbsim generate")
     parser.add_argument("estimates", nargs="+", metavar="estimate",
                         help="estimate file(s) (HDF5) written by ekf-run for the same scenario")
@@ -479,12 +484,10 @@ def main():
                          "estimate files")
     for source in [reference_path] + estimate_paths:
         if output.resolve() == source.resolve():
-            print(f"{TOOL}: {source}: output would overwrite the input", file=sys.stderr)
-            return EXIT_BAD_INPUT
+            parser.error(f"-o/--output: '{output}' would overwrite the input {source}")
 
     def fail(path, message):
-        print(f"{TOOL}: {path}: {message}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        return cli.fail(TOOL, path, message)
 
     runs = []
     for path, reader in [(reference_path, read_reference)] + \
@@ -521,7 +524,7 @@ def main():
     except BadFile as error:
         return fail(error.path, error)
     except OSError as error:
-        return fail(output, f"cannot write: {error}")
+        return cli.fail(TOOL, output, f"cannot write: {error}", cli.EXIT_WRITE_FAILED)
     print(f"{TOOL}: wrote {output}")
     return 0
 

@@ -26,16 +26,18 @@ equilibrium (the sample with travel 0, if any, to 1e-9 m). A missing (quantity, 
 "no samples"; a figure none of whose quantities is in the CSV is not written. PNGs are written
 as <name>.tmp and renamed.
 
-On bad input it prints one line, `plot_fit: <file>: <what is wrong>`, and exits 1 (2 for usage
-errors). Run with Debian's /usr/bin/python3 (python3-matplotlib, python3-numpy).
+On bad input it prints one line, `plot_fit: <file>: <what is wrong>`, and exits 2; a usage error
+is one line `plot_fit: <message> (see --help)`, exit 2; a failed write exits 1. Run with Debian's /usr/bin/python3 (python3-matplotlib, python3-numpy).
 """
 
-import argparse
 import csv
 import math
 import os
 import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent / "lib"))
+import cli  # noqa: E402  (scripts/lib/cli.py)
 
 try:
     import matplotlib
@@ -203,7 +205,8 @@ def plot_inverse_mass(samples, output, source):
 
 
 def main():
-    parser = argparse.ArgumentParser(
+    parser = cli.ArgumentParser(
+        tool=TOOL,
         description="Plot fitmodel's motion-ratio and inverse-mass fits against the multibody "
                     "samples (paper Figs. 4-5).")
     parser.add_argument("samples", help="CSV written by fitmodel fit --samples (" +
@@ -217,11 +220,9 @@ def main():
     try:
         samples = read_samples(source)
     except BadInput as error:
-        print(f"{TOOL}: {source}: {error}", file=sys.stderr)
-        return 1
+        return cli.fail(TOOL, source, error)
     except (OSError, UnicodeDecodeError, csv.Error) as error:
-        print(f"{TOOL}: {source}: cannot read: {error}", file=sys.stderr)
-        return 1
+        return cli.fail(TOOL, source, f"cannot read: {error}")
 
     written = []
     try:
@@ -234,8 +235,7 @@ def main():
             written.append(outdir / "inverse_mass.png")
             plot_inverse_mass(samples, written[-1], source.name)
     except OSError as error:
-        print(f"{TOOL}: {outdir}: cannot write: {error}", file=sys.stderr)
-        return 1
+        return cli.fail(TOOL, outdir, f"cannot write: {error}", cli.EXIT_WRITE_FAILED)
     for path in written:
         print(f"{TOOL}: wrote {path}")
     return 0

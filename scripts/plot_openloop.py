@@ -17,15 +17,18 @@ Table 6 numbers use `fitmodel openloop`, which compares sample by sample). Axis 
 the datasets' `units` attributes; a column whose unit differs between the two files is an error.
 Columns are found by name (theta, phi, z_CG; corners in file order, FL, FR, RL, RR).
 
-On bad input it prints one line, `plot_openloop: <file>: <what is wrong>`, and exits 1 (2 for
-usage errors). The PNG is written as <out>.tmp and renamed. Run with Debian's /usr/bin/python3
-(python3-h5py, python3-matplotlib, python3-numpy).
+On bad input it prints one line, `plot_openloop: <file>: <what is wrong>`, and exits 2; a usage
+error is one line `plot_openloop: <message> (see --help)`, exit 2; a failed write exits 1. The
+PNG is written as <out>.tmp and renamed. Run with Debian's /usr/bin/python3 (python3-h5py,
+python3-matplotlib, python3-numpy).
 """
 
-import argparse
 import os
 import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent / "lib"))
+import cli  # noqa: E402  (scripts/lib/cli.py)
 
 try:
     import h5py
@@ -235,7 +238,8 @@ def plot(reference, openloop, scenario_id, output, openloop_path):
 
 
 def main():
-    parser = argparse.ArgumentParser(
+    parser = cli.ArgumentParser(
+        tool=TOOL,
         description="Plot the reduced model in open loop against the reference run (paper Fig. 7).")
     parser.add_argument("reference", help="reference file (HDF5) written by mbsim generate")
     parser.add_argument("openloop", help="open-loop file (HDF5) written by fitmodel openloop")
@@ -247,38 +251,30 @@ def main():
     output = Path(args.output) if args.output else openloop_path.with_suffix(".png")
     for source in (reference_path, openloop_path):
         if output.resolve() == source.resolve():
-            print(f"{TOOL}: {source}: output would overwrite the input", file=sys.stderr)
-            return 1
+            parser.error(f"-o/--output: '{output}' would overwrite the input {source}")
     runs = {}
     for name, path, kind in (("reference", reference_path, REFERENCE),
                              ("openloop", openloop_path, OPENLOOP)):
         try:
             runs[name] = read_run(path, kind)
         except BadFile as error:
-            print(f"{TOOL}: {error.path}: {error}", file=sys.stderr)
-            return 1
+            return cli.fail(TOOL, error.path, error)
         except OSError as error:  # missing, unreadable, not HDF5
-            print(f"{TOOL}: {path}: cannot read as HDF5: {error}", file=sys.stderr)
-            return 1
+            return cli.fail(TOOL, path, f"cannot read as HDF5: {error}")
         except (KeyError, TypeError, ValueError) as error:  # e.g. an attribute of an odd type
-            print(f"{TOOL}: {path}: malformed file: {error}", file=sys.stderr)
-            return 1
+            return cli.fail(TOOL, path, f"malformed file: {error}")
     (ref_id, reference), (red_id, openloop) = runs["reference"], runs["openloop"]
     if ref_id is None:
-        print(f'{TOOL}: {reference_path}: no root attribute "scenario_id"', file=sys.stderr)
-        return 1
+        return cli.fail(TOOL, reference_path, 'no root attribute "scenario_id"')
     if red_id is not None and red_id != ref_id:
-        print(f'{TOOL}: {openloop_path}: scenario_id is "{red_id}", the reference is "{ref_id}"',
-              file=sys.stderr)
-        return 1
+        return cli.fail(TOOL, openloop_path,
+                        f'scenario_id is "{red_id}", the reference is "{ref_id}"')
     try:
         overlap = plot(reference, openloop, ref_id, output, openloop_path)
     except BadFile as error:
-        print(f"{TOOL}: {error.path}: {error}", file=sys.stderr)
-        return 1
+        return cli.fail(TOOL, error.path, error)
     except OSError as error:
-        print(f"{TOOL}: {output}: cannot write: {error}", file=sys.stderr)
-        return 1
+        return cli.fail(TOOL, output, f"cannot write: {error}", cli.EXIT_WRITE_FAILED)
     if not overlap:
         print(f"{TOOL}: warning: the two runs share no time span; no errors computed",
               file=sys.stderr)

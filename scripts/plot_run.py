@@ -6,15 +6,18 @@
 Four rows against time: contact heights z_r, strut lengths dl, pitch and roll, loaded radii.
 Axis labels come from the datasets' `units` attributes; the title is the scenario id.
 The file must be a complete reference file (format "ridesense-reference", version 1,
-status "complete"); otherwise this prints one line naming the file and what is wrong, exits 1.
+status "complete"); otherwise this prints one line naming the file and what is wrong, exits 2
+(1 if the PNG cannot be written; 2 with one line for a usage error).
 
 Run with Debian's /usr/bin/python3 (python3-h5py, python3-matplotlib, python3-numpy).
 """
 
-import argparse
 import os
 import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent / "lib"))
+import cli  # noqa: E402  (scripts/lib/cli.py)
 
 try:
     import h5py
@@ -161,7 +164,8 @@ def plot(scenario_id, tables, pitch_roll, output):
 
 
 def main():
-    parser = argparse.ArgumentParser(
+    parser = cli.ArgumentParser(
+        tool=TOOL,
         description="Plot a ridesense reference run: z_r, strut length, pitch/roll, loaded radius.")
     parser.add_argument("reference", help="reference file (HDF5) written by mbsim generate")
     parser.add_argument("-o", "--output", help="PNG to write (default: the reference with .png)")
@@ -170,24 +174,19 @@ def main():
     reference = Path(args.reference)
     output = Path(args.output) if args.output else reference.with_suffix(".png")
     if output.resolve() == reference.resolve():
-        print(f"{TOOL}: {reference}: output would overwrite the input", file=sys.stderr)
-        return 1
+        parser.error(f"-o/--output: '{output}' would overwrite the input {reference}")
     try:
         scenario_id, tables, pitch_roll = read_reference(reference)
     except BadFile as error:
-        print(f"{TOOL}: {reference}: {error}", file=sys.stderr)
-        return 1
+        return cli.fail(TOOL, reference, error)
     except OSError as error:  # missing, unreadable, not HDF5
-        print(f"{TOOL}: {reference}: cannot read as HDF5: {error}", file=sys.stderr)
-        return 1
+        return cli.fail(TOOL, reference, f"cannot read as HDF5: {error}")
     except (KeyError, TypeError, ValueError) as error:  # e.g. an attribute of an odd type
-        print(f"{TOOL}: {reference}: malformed reference file: {error}", file=sys.stderr)
-        return 1
+        return cli.fail(TOOL, reference, f"malformed reference file: {error}")
     try:
         plot(scenario_id, tables, pitch_roll, output)
     except OSError as error:
-        print(f"{TOOL}: {output}: cannot write: {error}", file=sys.stderr)
-        return 1
+        return cli.fail(TOOL, output, f"cannot write: {error}", cli.EXIT_WRITE_FAILED)
     print(f"{TOOL}: wrote {output}")
     return 0
 

@@ -25,18 +25,21 @@ deflection, contact height and loaded radius are the mean of the four corners' R
 
 On bad input (a missing REPORT_DIR, a report.json or CSV that cannot be parsed or lacks a
 column, an unreadable --paper file) it prints one line, `plot_sensitivity: <file>: <what is
-wrong>`, and exits 2; it exits 2 as well when no figure at all could be drawn. PNGs are written
-as <name>.tmp and renamed. Run with Debian's /usr/bin/python3 (python3-matplotlib,
+wrong>`, and exits 2; it exits 2 as well when no figure at all could be drawn. A usage error is
+one line `plot_sensitivity: <message> (see --help)`, exit 2; a failed write exits 1. PNGs are
+written as <name>.tmp and renamed. Run with Debian's /usr/bin/python3 (python3-matplotlib,
 python3-numpy, python3-yaml).
 """
 
-import argparse
 import csv
 import json
 import math
 import os
 import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent / "lib"))
+import cli  # noqa: E402  (scripts/lib/cli.py)
 
 try:
     import matplotlib
@@ -55,7 +58,6 @@ except ImportError:  # only the paper's numbers need it; the CSV files carry the
     yaml = None
 
 TOOL = "plot_sensitivity"
-EXIT_BAD_INPUT = 2
 DEFAULT_PAPER = Path(__file__).resolve().parent.parent / "configs" / "paper_tables.yaml"
 
 VARIABLES = ("pitch", "roll", "suspension_deflection", "contact_point_height", "loaded_radius")
@@ -599,14 +601,15 @@ def read_all(report, outdir):
 
 
 def main():
-    parser = argparse.ArgumentParser(
+    parser = cli.ArgumentParser(
+        tool=TOOL,
         description="Plot the noise sensitivity (Tables 14-16, Figs. 19-21), the tuning "
                     "sensitivity (Figs. 16-18) and the perturbed-model RMSE (Tables 12-13) of "
                     "an `evaluate report` folder, ours beside the paper's numbers.",
         epilog="Writes OUTDIR/noise_sensitivity.png, OUTDIR/tuning_sensitivity.png and "
                "OUTDIR/perturbation.png; a figure whose tables are absent is skipped with a "
                "note on stderr. Example: plot_sensitivity.py /tmp/rep1 -o docs/figures. "
-               "Bad input: one line on stderr naming the file, exit 2.")
+               "Bad input: one line on stderr naming the file, exit 2 (a failed write: exit 1).")
     parser.add_argument("report", metavar="REPORT_DIR",
                         help="folder written by `evaluate report --out` (report.json, tables/)")
     parser.add_argument("-o", "--outdir", required=True, metavar="OUTDIR",
@@ -619,27 +622,22 @@ def main():
     folder = Path(args.report)
     outdir = Path(args.outdir)
     if not folder.is_dir():
-        why = "not a folder" if folder.exists() else "no such folder"
-        print(f"{TOOL}: {folder}: {why}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        return cli.fail(TOOL, folder, "not a folder" if folder.exists() else "no such folder")
     try:
         report = Report(folder, args.paper or DEFAULT_PAPER, args.paper is not None)
         figures = read_all(report, outdir)
     except BadInput as error:
-        print(f"{TOOL}: {error.path}: {error}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        return cli.fail(TOOL, error.path, error)
     flush_messages()
     if not figures:
-        print(f"{TOOL}: {folder}: none of Tables 12-16 or the tuning table is in it: "
-              "nothing to plot", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        return cli.fail(TOOL, folder,
+                        "none of Tables 12-16 or the tuning table is in it: nothing to plot")
     for output, draw, arguments in figures:
         try:
             outdir.mkdir(parents=True, exist_ok=True)
             draw(*arguments, output)
         except OSError as error:
-            print(f"{TOOL}: {output}: cannot write: {error}", file=sys.stderr)
-            return EXIT_BAD_INPUT
+            return cli.fail(TOOL, output, f"cannot write: {error}", cli.EXIT_WRITE_FAILED)
         print(f"{TOOL}: wrote {output}")
     return 0
 

@@ -35,15 +35,15 @@ jobs="$(rs_nproc)"
 force=()
 while (($# > 0)); do
   case "$1" in
-    --jobs) (($# >= 2)) || rs_die "${TAG}" "--jobs needs a value"; jobs="$2"; shift ;;
+    --jobs) rs_need_value "${TAG}" "$1" $#; jobs="$2"; shift ;;
     --jobs=*) jobs="${1#--jobs=}" ;;
     --force) force=(--force) ;;
     -h | --help) sed -n '2,26p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    *) rs_die "${TAG}" "unknown argument '$1' (see --help)" ;;
+    *) rs_usage_die "${TAG}" "unknown argument '$1'" ;;
   esac
   shift
 done
-rs_is_positive_int "${jobs}" || rs_die "${TAG}" "--jobs expects a positive integer, got '${jobs}'"
+rs_require_positive_int "${TAG}" --jobs "${jobs}"
 
 root="$(rs_repo_root)"
 cd "${root}"

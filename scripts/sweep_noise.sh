@@ -18,16 +18,15 @@ source "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")/lib/sweep.sh"
 readonly TAG=sweep_noise.sh
 
 if ! rs_sweep_parse_args "${TAG}" "$@"; then
-  sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'
-  echo "options:"
-  rs_sweep_usage
+  rs_sweep_help "$0" 11
   exit 0
 fi
 cd "$(rs_repo_root)"
 
-jobs_file="${rs_sweep_results}/sweeps/noise/jobs.txt"
-mkdir -p "$(dirname "${jobs_file}")"
-{
+rs_sweep_require "${TAG}" "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
+  "${rs_sweep_models}/tuning.yaml"
+noise_jobs() {
+  local kind scale est estimators
   for kind in imu deflection; do
     for scale in 0.5 0.25; do
       if [[ ${kind} == imu ]]; then estimators=(imu imu+deflection); else estimators=(imu+deflection); fi
@@ -39,9 +38,6 @@ mkdir -p "$(dirname "${jobs_file}")"
       done
     done
   done
-} > "${jobs_file}.tmp" && mv -f "${jobs_file}.tmp" "${jobs_file}"
-
-if ((rs_sweep_list_only)); then cat "${jobs_file}"; exit 0; fi
-rs_sweep_require "${TAG}" "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
-  "${rs_sweep_models}/tuning.yaml"
-rs_sweep_run "${TAG}" noise "${jobs_file}"
+}
+rs_sweep_write_jobs noise noise_jobs
+rs_sweep_run "${TAG}" noise "${rs_sweep_jobs_file}"

@@ -25,30 +25,33 @@ vehicle=configs/vehicle.yaml
 args=()
 while (($# > 0)); do
   case "$1" in
-    --sets) (($# >= 2)) || rs_die "${TAG}" "--sets needs a value"; sets="$2"; shift ;;
-    --seed) (($# >= 2)) || rs_die "${TAG}" "--seed needs a value"; seed="$2"; shift ;;
-    --vehicle) (($# >= 2)) || rs_die "${TAG}" "--vehicle needs a value"; vehicle="$2"; shift ;;
+    --sets) rs_need_value "${TAG}" "$1" $#; sets="$2"; shift ;;
+    --seed) rs_need_value "${TAG}" "$1" $#; seed="$2"; shift ;;
+    --vehicle) rs_need_value "${TAG}" "$1" $#; vehicle="$2"; shift ;;
     *) args+=("$1") ;;
   esac
   shift
 done
-rs_is_positive_int "${sets}" || rs_die "${TAG}" "--sets expects a positive integer, got '${sets}'"
-[[ "${seed}" =~ ^[0-9]+$ ]] || rs_die "${TAG}" "--seed expects a non-negative integer, got '${seed}'"
 if ! rs_sweep_parse_args "${TAG}" "${args[@]+"${args[@]}"}"; then
-  sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
-  echo "options:"
-  echo "  --sets N        perturbed vehicles (default 5)"
-  echo "  --seed S        seed of the perturbations (default 2026)"
-  echo "  --vehicle FILE  nominal vehicle (default configs/vehicle.yaml)"
-  rs_sweep_usage
+  rs_sweep_help "$0" 14 "--sets N        perturbed vehicles (default 5)" \
+    "--seed S        seed of the perturbations (default 2026)" \
+    "--vehicle FILE  nominal vehicle (default configs/vehicle.yaml)"
   exit 0
 fi
+rs_require_positive_int "${TAG}" --sets "${sets}"
+[[ "${seed}" =~ ^[0-9]+$ ]] || rs_usage_die "${TAG}" "--seed expects a non-negative integer, got '${seed}'"
 cd "$(rs_repo_root)"
 
 pdir="${rs_sweep_models}/perturbed"
-jobs_file="${rs_sweep_results}/sweeps/perturbation/jobs.txt"
-mkdir -p "$(dirname "${jobs_file}")"
-{
+rs_sweep_require "${TAG}" "${rs_sweep_bin}/mbsim" "${rs_sweep_bin}/fitmodel" "${rs_sweep_bin}/ekf-run" \
+  "${vehicle}" "${rs_sweep_data}" "${rs_sweep_models}/tuning.yaml"
+# The perturbed vehicles, before the job list so that a vehicle mbsim rejects leaves no sweep
+# folder behind. Deterministic for a seed, so regenerating them on a resume is harmless.
+if ((!rs_sweep_list_only)); then
+  "${rs_sweep_bin}/mbsim" perturb --vehicle "${vehicle}" --seed "${seed}" --sets "${sets}" --out-dir "${pdir}" >&2
+fi
+perturbation_jobs() {
+  local k
   for ((k = 1; k <= sets; ++k)); do
     printf '%q fit --vehicle %q --out %q && ' "${rs_sweep_bin}/fitmodel" "${pdir}/vehicle_p${k}.yaml" \
       "${pdir}/reduced_p${k}.yaml"
@@ -56,11 +59,6 @@ mkdir -p "$(dirname "${jobs_file}")"
       "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${pdir}/reduced_p${k}.yaml" \
       "${rs_sweep_models}/tuning.yaml" "${rs_sweep_results}/perturbation/p${k}"
   done
-} > "${jobs_file}.tmp" && mv -f "${jobs_file}.tmp" "${jobs_file}"
-
-if ((rs_sweep_list_only)); then cat "${jobs_file}"; exit 0; fi
-rs_sweep_require "${TAG}" "${rs_sweep_bin}/mbsim" "${rs_sweep_bin}/fitmodel" "${rs_sweep_bin}/ekf-run" \
-  "${vehicle}" "${rs_sweep_data}" "${rs_sweep_models}/tuning.yaml"
-# The perturbed vehicles: deterministic for a seed, so regenerating them on a resume is harmless.
-"${rs_sweep_bin}/mbsim" perturb --vehicle "${vehicle}" --seed "${seed}" --sets "${sets}" --out-dir "${pdir}" >&2
-rs_sweep_run "${TAG}" perturbation "${jobs_file}"
+}
+rs_sweep_write_jobs perturbation perturbation_jobs
+rs_sweep_run "${TAG}" perturbation "${rs_sweep_jobs_file}"

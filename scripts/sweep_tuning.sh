@@ -23,22 +23,19 @@ estimator=imu
 args=()
 while (($# > 0)); do
   case "$1" in
-    --estimator) (($# >= 2)) || rs_die "${TAG}" "--estimator needs a value"; estimator="$2"; shift ;;
+    --estimator) rs_need_value "${TAG}" "$1" $#; estimator="$2"; shift ;;
     *) args+=("$1") ;;
   esac
   shift
 done
-case "${estimator}" in
-  imu | imu+deflection | both) ;;
-  *) rs_die "${TAG}" "--estimator expects imu, imu+deflection or both, got '${estimator}'" ;;
-esac
 if ! rs_sweep_parse_args "${TAG}" "${args[@]+"${args[@]}"}"; then
-  sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
-  echo "options:"
-  echo "  --estimator E   imu (default), imu+deflection or both"
-  rs_sweep_usage
+  rs_sweep_help "$0" 14 "--estimator E   imu (default), imu+deflection or both"
   exit 0
 fi
+case "${estimator}" in
+  imu | imu+deflection | both) ;;
+  *) rs_usage_die "${TAG}" "--estimator expects imu, imu+deflection or both, got '${estimator}'" ;;
+esac
 cd "$(rs_repo_root)"
 
 # The values tried (the tuned ones lie inside each range: docs/sweeps.md).
@@ -46,20 +43,18 @@ contact_rate_values=(1e-3 1e-2 1e-1 1e0 1e1)
 zr_values=(1e-5 1e-4 1e-3 1e-2)
 zcg_values=(1e-6 1e-4 1e-2)
 
-jobs_file="${rs_sweep_results}/sweeps/tuning/jobs.txt"
-mkdir -p "$(dirname "${jobs_file}")"
+rs_sweep_require "${TAG}" "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
+  "${rs_sweep_models}/tuning.yaml"
 job() {  # <option> <entry> <value>
   printf '%q %q --model %q --tuning %q --estimator %s --%s %s --out %q --states-only --jobs 1 --quiet\n' \
     "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
     "${rs_sweep_models}/tuning.yaml" "${estimator}" "$1" "$3" "${rs_sweep_results}/tuning/$2-$3"
 }
-{
+tuning_jobs() {
+  local v
   for v in "${contact_rate_values[@]}"; do job contact-rate-variance contact_rate_variance "${v}"; done
   for v in "${zr_values[@]}"; do job zr-variance zr_variance "${v}"; done
   for v in "${zcg_values[@]}"; do job zcg-variance zcg_variance "${v}"; done
-} > "${jobs_file}.tmp" && mv -f "${jobs_file}.tmp" "${jobs_file}"
-
-if ((rs_sweep_list_only)); then cat "${jobs_file}"; exit 0; fi
-rs_sweep_require "${TAG}" "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
-  "${rs_sweep_models}/tuning.yaml"
-rs_sweep_run "${TAG}" tuning "${jobs_file}"
+}
+rs_sweep_write_jobs tuning tuning_jobs
+rs_sweep_run "${TAG}" tuning "${rs_sweep_jobs_file}"

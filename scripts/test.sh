@@ -40,7 +40,7 @@ while (($# > 0)); do
     --sanitize) sanitize=1 ;;
     --dry-run) dry_run=1 ;;
     --jobs)
-      (($# >= 2)) || rs_die "${TAG}" "--jobs needs a value"
+      rs_need_value "${TAG}" "$1" $#
       jobs="$2"
       shift
       ;;
@@ -58,7 +58,7 @@ while (($# > 0)); do
   esac
   shift
 done
-rs_is_positive_int "${jobs}" || rs_die "${TAG}" "--jobs expects a positive integer, got '${jobs}'"
+rs_require_positive_int "${TAG}" --jobs "${jobs}"
 
 repo_root="$(rs_repo_root)"
 cd "${repo_root}"

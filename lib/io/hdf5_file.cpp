@@ -17,10 +17,12 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -50,13 +52,53 @@ void silence_hdf5_error_printing_for_this_thread() {
   }
 }
 
+// HDF5 closes every id still open at exit() in an atexit handler. After a write failed (a full
+// disk) H5Fclose can fail and leave the file id open with a dirty cache, and HDF5 1.10.8 then
+// crashes (SIGSEGV in H5F__close_cb from H5_term_library) when that handler closes it again:
+// the process died at exit without its message (docs/bad_inputs.md, G1). Our writers close or
+// abandon every file they open before they return, so nothing needs HDF5's handler: it is
+// switched off before the library's first use (H5dont_atexit must precede every other call;
+// if another part of the process already used HDF5 it returns an error, which changes nothing).
+void disable_hdf5_atexit_once() {
+  static std::once_flag once;
+  std::call_once(once, [] { (void)H5dont_atexit(); });
+}
+
 struct ApiLock {
-  ApiLock() : guard(g_hdf5_mutex) { silence_hdf5_error_printing_for_this_thread(); }
+  ApiLock() : guard(g_hdf5_mutex) {
+    disable_hdf5_atexit_once();
+    silence_hdf5_error_printing_for_this_thread();
+  }
   std::lock_guard<std::mutex> guard;
 };
 
 // ---------------------------------------------------------------------------------------------
 // Errors.
+
+// An HDF5 description as one line: control characters become spaces, runs of spaces one, and
+// the "time = <ctime()>, " of a failed write (whose ctime() ends in a newline) is dropped: it
+// says when, which the message does not need (docs/bad_inputs.md, G2).
+std::string one_line_detail(std::string text) {
+  for (char& c : text) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  }
+  const std::size_t time = text.find("time = ");
+  if (time != std::string::npos) {
+    const std::size_t comma = text.find(',', time);
+    if (comma != std::string::npos) {
+      std::size_t end = comma + 1;
+      while (end < text.size() && text[end] == ' ') ++end;
+      text.erase(time, end - time);
+    }
+  }
+  std::string out;
+  for (const char c : text) {
+    if (c == ' ' && (out.empty() || out.back() == ' ')) continue;
+    out += c;
+  }
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
 
 // Innermost (most specific) description on the calling thread's HDF5 error stack, e.g.
 // "truncated file: eof = 1024, sbeof = 4096, ...". Empty if the stack is empty.
@@ -73,8 +115,7 @@ std::string hdf5_error_detail() {
     return 0;
   };
   if (H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, visit, &walk) < 0) return {};
-  if (walk.innermost.empty()) return walk.outermost;
-  return walk.innermost;
+  return one_line_detail(walk.innermost.empty() ? walk.outermost : walk.innermost);
 }
 
 [[noreturn]] void fail(const std::string& file, const std::string& object,
@@ -1484,6 +1525,21 @@ Table Hdf5Reader::read_table(const std::string& path, std::size_t expected_cols,
     fail(s.path, path,
          "columns " + describe_names(table.columns) + ", expected " +
              describe_names(expected_columns));
+  }
+  // Every table of a ridesense file holds measured or computed values: a NaN or an infinity is
+  // a damaged or foreign file, never a value to average into an RMSE (docs/bad_inputs.md, G7).
+  const auto bad = std::find_if(table.data.begin(), table.data.end(),
+                                [](double v) { return !std::isfinite(v); });
+  if (bad != table.data.end()) {
+    const auto at = static_cast<std::size_t>(bad - table.data.begin());
+    const std::size_t row = at / table.cols, col = at % table.cols;
+    const std::string column =
+        col < table.columns.size() && !table.columns[col].empty() ? " (" + table.columns[col] + ")" : "";
+    char value[32];
+    std::snprintf(value, sizeof value, "%g", *bad);
+    fail(s.path, path,
+         "sample [" + std::to_string(row) + ", " + std::to_string(col) + "]" + column + " is " +
+             value + ", expected a finite number");
   }
   return table;
 }

@@ -231,7 +231,8 @@ class Hdf5Reader {
   Table read_table(const std::string& path) const;
   /// Like read_table(path) and also checks the shape: cols == expected_cols and, if
   /// expected_rows != 0, rows == expected_rows (0 = any), and, if expected_columns is not empty,
-  /// the column names. The error names the dataset, the expected and the found shape or names.
+  /// the column names, and that every value is finite. The error names the dataset, the
+  /// expected and the found shape or names, or the first non-finite sample [row, col] and column.
   Table read_table(const std::string& path, std::size_t expected_cols, std::size_t expected_rows,
                    const std::vector<std::string>& expected_columns = {}) const;
 

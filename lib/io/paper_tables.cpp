@@ -168,7 +168,24 @@ PaperTables PaperTables::load_from_string(const std::string& text,
   }
   auto entries = std::make_shared<Entries>();
   entries->source = display_name;
-  flatten(root, "", *entries, 0);
+  flatten(root, "", *entries, 0);  // first: its limits hold whatever the keys
+  // Every other ridesense file has a `format` key; the paper's tables have table* keys. Without
+  // this check a vehicle file given as --paper printed every paper column as "-" (G6).
+  bool has_table = false;
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
+    if (key == "format") {
+      throw ConfigError(display_name, line_of(it->first), "format", "not the paper's tables",
+                        it->second.IsScalar() ? it->second.Scalar() : describe(it->second),
+                        "the paper's tables (configs/paper_tables.yaml), which have no format key");
+    }
+    has_table = has_table || key.rfind("table", 0) == 0;
+  }
+  if (!has_table) {
+    throw ConfigError(display_name, line_of(root), kDocumentKeyPath, "not the paper's tables",
+                      "no key starting with \"table\"",
+                      "a map of tables (table6_reduced_vs_reference: ..., table10_rmse_symmetric: ...)");
+  }
   return PaperTables(std::move(entries));
 }
 

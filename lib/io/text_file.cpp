@@ -1,7 +1,9 @@
 #include "io/text_file.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cstdio>
@@ -19,6 +21,12 @@ void write_file_atomically(const std::string& path, const std::string& text, con
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::is_directory(path, ec)) fail("it is a folder");
+  // The rename below would replace whatever the path names: a device node (/dev/full, as root),
+  // a FIFO or a socket would be replaced by a regular file (docs/bad_inputs.md, G17).
+  const fs::file_status status = fs::status(path, ec);
+  if (!ec && fs::exists(status) && !fs::is_regular_file(status)) {
+    fail("not a regular file (a device, FIFO or socket): it is left as it is");
+  }
   const fs::path parent = fs::path(path).parent_path();
   if (!parent.empty()) {
     fs::create_directories(parent, ec);
@@ -45,6 +53,28 @@ void write_file_atomically(const std::string& path, const std::string& text, con
     std::remove(temp_path.c_str());
     fail("cannot rename " + temp_path + " to it: " + reason);
   }
+}
+
+void ensure_writable_folder(const std::string& folder, const std::string& what) {
+  namespace fs = std::filesystem;
+  const std::string shown = folder.empty() ? "." : folder;
+  auto fail = [&](const std::string& problem) {
+    throw std::runtime_error(what + " " + shown + ": " + problem);
+  };
+  std::error_code ec;
+  if (!folder.empty()) {
+    fs::create_directories(folder, ec);
+    if (ec) fail("cannot create the folder: " + ec.message());
+    if (!fs::is_directory(folder, ec)) fail("cannot create the folder: Not a directory");
+  }
+  static std::atomic<unsigned long> counter{0};
+  const std::string probe = (fs::path(shown) / (".ridesense-probe." + std::to_string(::getpid()) +
+                                                 "." + std::to_string(++counter)))
+                                .string();
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) fail(std::string("cannot create files in it: ") + std::strerror(errno));
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 std::string yaml_number(double value) {

@@ -225,9 +225,26 @@ bool read_bool(const YAML::Node& node, const Location& where) {
   where.fail("not a boolean", text, "true or false");
 }
 
+namespace {
+// The plain scalars YAML 1.1 resolves to a boolean (yaml-cpp reads them as strings, PyYAML and
+// other YAML 1.1 readers of our files as true/false).
+bool is_yaml11_boolean(const std::string& text) {
+  static const char* const words[] = {"y",    "Y",    "yes",   "Yes",   "YES",   "n",   "N",
+                                      "no",   "No",   "NO",    "true",  "True",  "TRUE", "false",
+                                      "False", "FALSE", "on",  "On",    "ON",    "off", "Off",
+                                      "OFF"};
+  return std::find(std::begin(words), std::end(words), text) != std::end(words);
+}
+}  // namespace
+
 std::string read_string(const YAML::Node& node, const Location& where) {
   if (!node.IsScalar() || node.Scalar().empty()) {
     where.fail("not a string", describe(node), "a non-empty string");
+  }
+  if (is_plain_scalar(node) && is_yaml11_boolean(node.Scalar())) {
+    // `id: on` would name a run "on" here and `true` for a YAML 1.1 reader (G12).
+    where.fail("ambiguous scalar", node.Scalar(),
+               "a quoted string, e.g. \"" + node.Scalar() + "\" (YAML 1.1 reads it as a boolean)");
   }
   return node.Scalar();
 }

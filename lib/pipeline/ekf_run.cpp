@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <mutex>
 #include <optional>
@@ -13,6 +14,9 @@
 #include "evaluation/metrics.h"
 #include "io/hdf5_file.h"
 #include "io/paper_tables.h"
+#include "io/reference_file.h"
+#include "io/text_file.h"
+#include "pipeline/output_error.h"
 
 namespace ridesense::pipeline {
 namespace {
@@ -91,14 +95,25 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
     if (!found) throw std::invalid_argument("--estimator: '" + name + "' is not in the tuning file");
     estimators.push_back(found);
   }
+  // Bad inputs and an unwritable output folder are found before any filtering (G3). A file
+  // whose fingerprint cannot be read is read in full, which throws the precise reason.
+  for (const std::string& path : options.inputs)
+    if (!io::existing_reference_fingerprint(path)) (void)io::read_reference_file(path);
+  if (options.write_files)
+    for (const auto* e : estimators)
+      io::ensure_writable_folder((fs::path(options.output_dir) / e->name).string(), "--out");
   EkfRunSummary summary;
   summary.runs.resize(options.inputs.size() * estimators.size());
   std::atomic<std::size_t> next{0};
   std::mutex mutex;
   int finished = 0;
+  // A failed write (a full disk) stops the whole command with that one error: the next runs
+  // would fail the same way (docs/bad_inputs.md, W33).
+  std::exception_ptr write_error;
+  std::atomic<bool> stop{false};
   auto worker = [&]() {
     estimation::FilterOutput out;  // reused run after run: its memory is touched once
-    for (std::size_t f = next++; f < options.inputs.size(); f = next++) {
+    for (std::size_t f = next++; f < options.inputs.size() && !stop; f = next++) {
       const std::string& path = options.inputs[f];
       try {
         const io::ReferenceFile ref = io::read_reference_file(path);
@@ -146,7 +161,18 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
             continue;
           }
           run.errors = run_errors(out, truth);
-          if (options.write_files) write_estimate_file(run.path, out, settings.measurements, provenance, options.states_only);
+          if (options.write_files) {
+            try {
+              write_output([&] {
+                write_estimate_file(run.path, out, settings.measurements, provenance, options.states_only);
+              });
+            } catch (const OutputWriteError&) {
+              std::lock_guard<std::mutex> lock(mutex);
+              if (!write_error) write_error = std::current_exception();
+              stop = true;
+              break;
+            }
+          }
           run.ok = true;
         }
       } catch (const std::exception& ex) {
@@ -173,41 +199,58 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
   worker();
   for (auto& t : pool) t.join();
   if (progress && options.show_progress) *progress << "\n";
+  if (write_error) std::rethrow_exception(write_error);
   summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;
 }
 
-std::string format_tables_10_11(const EkfRunSummary& summary, const std::string& paper_tables_path) {
-  const io::PaperTables paper = io::PaperTables::load(paper_tables_path);
+namespace {
+
+struct Metric10 {
+  const char* key;
+  const char* label;
+  double RunErrors::*member;
+  bool asymmetric_only;
+};
+constexpr Metric10 kMetrics10[] = {
+    {"pitch", "Pitch [rad]", &RunErrors::pitch, false},
+    {"roll", "Roll [rad]", &RunErrors::roll, true},
+    {"suspension_deflection", "Suspension deflection [m]", &RunErrors::suspension_deflection, false},
+    {"contact_point_height", "Contact point height [m]", &RunErrors::contact_point_height, false},
+    {"loaded_radius", "Loaded radius [m]", &RunErrors::loaded_radius, false}};
+
+std::string table_10_11_key(bool symmetric, int estimator, const Metric10& m) {
+  return std::string(symmetric ? "table10_rmse_symmetric" : "table11_rmse_asymmetric") +
+         ".estimator" + std::to_string(estimator) + "." + m.key;
+}
+
+}  // namespace
+
+void check_paper_tables_10_11(const io::PaperTables& paper) {
+  for (const bool symmetric : {true, false})
+    for (int e = 1; e <= 2; ++e)
+      for (const Metric10& m : kMetrics10)
+        if (!(symmetric && m.asymmetric_only)) (void)paper.triple(table_10_11_key(symmetric, e, m));
+}
+
+std::string format_tables_10_11(const EkfRunSummary& summary, const io::PaperTables& paper) {
   std::string out;
-  struct Metric {
-    const char* key;
-    const char* label;
-    double RunErrors::*member;
-    bool asymmetric_only;
-  };
-  const Metric metrics[] = {{"pitch", "Pitch [rad]", &RunErrors::pitch, false},
-                            {"roll", "Roll [rad]", &RunErrors::roll, true},
-                            {"suspension_deflection", "Suspension deflection [m]", &RunErrors::suspension_deflection, false},
-                            {"contact_point_height", "Contact point height [m]", &RunErrors::contact_point_height, false},
-                            {"loaded_radius", "Loaded radius [m]", &RunErrors::loaded_radius, false}};
   for (int group = 0; group < 2; ++group) {
     const bool symmetric = group == 0;
-    const std::string table = symmetric ? "table10_rmse_symmetric" : "table11_rmse_asymmetric";
     out += std::string(symmetric ? "Table 10: RMSE, symmetric runs" : "Table 11: RMSE, asymmetric runs") +
            " (mean / std / max over runs; ours | paper | ours/paper)\n\n";
     out += "| estimator | variable | ours mean | ours std | ours max | paper mean | paper std | paper max | ratio of means |\n";
     out += "|---|---|---|---|---|---|---|---|---|\n";
     for (int e = 1; e <= 2; ++e) {
       const std::string name = e == 1 ? "imu" : "imu+deflection";
-      for (const Metric& m : metrics) {
+      for (const Metric10& m : kMetrics10) {
         if (symmetric && m.asymmetric_only) continue;
         std::vector<double> values;
         for (const auto& r : summary.runs)
           if (r.ok && r.estimator == name && r.symmetric == symmetric) values.push_back(r.errors.*(m.member));
         if (values.empty()) continue;
         const evaluation::Aggregate a = evaluation::aggregate(values);
-        const auto p = paper.triple(table + ".estimator" + std::to_string(e) + "." + m.key);
+        const auto p = paper.triple(table_10_11_key(symmetric, e, m));
         out += "| " + std::to_string(e) + " (" + name + ") | " + m.label + " | " + fmt(a.mean) + " | " +
                fmt(a.std) + " | " + fmt(a.max) + " | ";
         out += p ? fmt((*p)[0]) + " | " + fmt((*p)[1]) + " | " + fmt((*p)[2]) + " | " + fmt(a.mean / (*p)[0]) + " |\n"

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "io/paper_tables.h"
 #include "pipeline/estimation.h"
 
 namespace ridesense::pipeline {
@@ -51,12 +52,21 @@ struct EkfRunSummary {
 std::vector<std::string> expand_inputs(const std::vector<std::string>& paths);
 
 /// The gravity of each run is read from the vehicle config stored in its reference file. The
-/// overrides of options are applied to `tuning` first.
+/// overrides of options are applied to `tuning` first. Before any filtering, every input is
+/// checked to be a complete reference file (io::Hdf5Error naming the file and the reason) and,
+/// with write_files, every <output_dir>/<estimator>/ is created and probed (std::runtime_error):
+/// a bad input or an unwritable output is one error up front, not a failed run per file
+/// (docs/bad_inputs.md, G3). Runs that fail later (the filter stopping, a damaged table) are
+/// failed runs in the summary.
 EkfRunSummary run_estimators(const reduced::ReducedModel& model,
                              const estimation::TuningParameters& tuning,
                              const EkfRunOptions& options, std::ostream* progress = nullptr);
 
+/// Looks up every entry of Tables 10-11 that format_tables_10_11 prints: a malformed one is an
+/// io::ConfigError now, before the work (docs/bad_inputs.md, G5); an absent one prints as "-".
+void check_paper_tables_10_11(const io::PaperTables& paper);
+
 /// Mean / std / max of each error per estimator and group, ours beside Tables 10-11.
-std::string format_tables_10_11(const EkfRunSummary& summary, const std::string& paper_tables_path);
+std::string format_tables_10_11(const EkfRunSummary& summary, const io::PaperTables& paper);
 
 }  // namespace ridesense::pipeline

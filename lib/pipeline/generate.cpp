@@ -7,9 +7,12 @@
 #include <mutex>
 #include <set>
 #include <stdexcept>
+#include <exception>
 #include <thread>
 
 #include "io/reference_file.h"
+#include "io/text_file.h"
+#include "pipeline/output_error.h"
 #include "math/random.h"
 #include <Eigen/SVD>
 
@@ -59,18 +62,21 @@ RunOutcome run_one(const multibody::VehicleModel& model, const io::LoadedVehicle
     out.max_constraint_residual = std::max(out.max_constraint_residual, s.constraint_residual);
     out.max_energy_drop = std::max(out.max_energy_drop, run.samples.front().energy - s.energy);
   }
+  multibody::SensorSignals signals;
   try {
-    const multibody::SensorSignals signals =
-        multibody::simulate_sensors(run.samples, scenarios.simulation.output_step,
-                                    sensors.parameters, vehicle.parameters.gravity, inputs.seed,
-                                    options.noise);
-    out.wall_time = seconds_since(t0);
-    io::write_reference_file(out.path, inputs, run, eq, signals, out.wall_time);
-    out.status = RunStatus::kDone;
+    signals = multibody::simulate_sensors(run.samples, scenarios.simulation.output_step,
+                                          sensors.parameters, vehicle.parameters.gravity,
+                                          inputs.seed, options.noise);
   } catch (const std::exception& e) {
     out.status = RunStatus::kFailed;
     out.reason = e.what();
+    out.wall_time = seconds_since(t0);
+    return out;
   }
+  out.wall_time = seconds_since(t0);
+  // A failed write is not a failed run: it stops the command (OutputWriteError, exit 1).
+  write_output([&] { io::write_reference_file(out.path, inputs, run, eq, signals, out.wall_time); });
+  out.status = RunStatus::kDone;
   out.wall_time = seconds_since(t0);
   return out;
 }
@@ -185,7 +191,8 @@ GenerateSummary generate_reference_dataset(const io::LoadedVehicle& vehicle,
     if (!found.count(id))
       throw std::invalid_argument("--only: scenario '" + id + "' is not in " + scenarios.path);
   check_vehicle_assembles(vehicle);
-  std::filesystem::create_directories(options.output_dir);
+  // An unwritable folder is one error now, not a simulation per run for nothing (G10).
+  io::ensure_writable_folder(options.output_dir, "--out");
 
   const multibody::VehicleModel model(vehicle.parameters);
   GenerateSummary summary;
@@ -206,10 +213,17 @@ GenerateSummary generate_reference_dataset(const io::LoadedVehicle& vehicle,
       *progress << line << std::flush;
     }
   };
+  std::exception_ptr write_error;  // the first failed write: rethrown after the workers stop
+  std::atomic<bool> stop{false};
   auto worker = [&]() {
-    for (std::size_t k = next++; k < selected.size(); k = next++) {
+    for (std::size_t k = next++; k < selected.size() && !stop; k = next++) {
       try {
         summary.runs[k] = run_one(model, vehicle, sensors, scenarios, *selected[k], options);
+      } catch (const OutputWriteError&) {
+        std::lock_guard<std::mutex> lock(report_mutex);
+        if (!write_error) write_error = std::current_exception();
+        stop = true;
+        return;
       } catch (const std::exception& e) {
         // Whatever goes wrong in one run (bad_alloc, an error of a lower layer) fails that run
         // only: an exception escaping a worker thread would terminate the process.
@@ -228,6 +242,7 @@ GenerateSummary generate_reference_dataset(const io::LoadedVehicle& vehicle,
   worker();
   for (auto& t : pool) t.join();
   if (progress && options.show_progress) *progress << "\n";
+  if (write_error) std::rethrow_exception(write_error);
   summary.wall_time = seconds_since(t0);
   return summary;
 }

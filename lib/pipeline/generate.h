@@ -53,7 +53,10 @@ void check_vehicle_assembles(const io::LoadedVehicle& vehicle);
 
 /// Simulates every selected scenario and writes its file; skips complete files whose input
 /// fingerprint matches. Throws io::ConfigError (bad inputs) or std::invalid_argument (bad options)
-/// before any file is written; per-run failures are reported in the summary.
+/// before any file is written, std::runtime_error if the output folder cannot be written;
+/// per-run failures (the solver) are reported in the summary. A failed write of a reference
+/// file (a full disk) stops the command: OutputWriteError (pipeline/output_error.h), the files
+/// completed before it stay complete, the failed one leaves nothing.
 GenerateSummary generate_reference_dataset(const io::LoadedVehicle& vehicle,
                                            const io::LoadedSensors& sensors,
                                            const io::LoadedScenarios& scenarios,

@@ -7,12 +7,12 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
 
 #include "io/reference_file.h"
+#include "io/text_file.h"
 #include "pipeline/estimation.h"
 
 namespace ridesense::pipeline {
@@ -113,17 +113,6 @@ std::string full(double v) {
   return b;
 }
 
-void write_text_file(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error(path + ": cannot write");
-    out << text;
-    if (!out.flush()) throw std::runtime_error(path + ": write failed");
-  }
-  fs::rename(tmp, path);
-}
-
 std::string paper_text(const io::PaperTables& paper, const SetObservability& s) {
   if (s.paper_key.empty()) return "30 (text)";  // section 4.2: the estimators are always observable
   const auto text = paper.text(s.paper_key);
@@ -134,13 +123,18 @@ std::string paper_text(const io::PaperTables& paper, const SetObservability& s) 
 
 std::string ObservabilityOptions::validate() const {
   if (data_dir.empty()) return "--data: empty folder name";
-  if (!(stride > 0.0) || !std::isfinite(stride)) return "--stride-ms must be > 0";
-  if (!(tolerance > 0.0 && tolerance < 1.0)) return "--tolerance must be in (0, 1)";
+  auto problem = [](const std::string& flag, const std::string& what, double value) {
+    return flag + ": " + what + " (got " + tol_text(value) + ")";
+  };
+  const std::string positive = "must be a finite number > 0";
+  if (!(stride > 0.0) || !std::isfinite(stride)) return problem("--stride-ms", positive, stride * 1e3);
+  if (!(tolerance > 0.0 && tolerance < 1.0))
+    return problem("--tolerance", "must be a number in (0, 1)", tolerance);
   for (double t : sensitivity)
-    if (!(t > 0.0 && t < 1.0)) return "sensitivity tolerance " + tol_text(t) + " must be in (0, 1)";
-  if (!(gravity > 0.0) || !std::isfinite(gravity)) return "--gravity must be > 0";
-  if (!(time_step > 0.0) || !std::isfinite(time_step)) return "time step must be > 0";
-  if (jobs < 1) return "--jobs must be >= 1";
+    if (!(t > 0.0 && t < 1.0)) return problem("--sensitivity", "every tolerance must be in (0, 1)", t);
+  if (!(gravity > 0.0) || !std::isfinite(gravity)) return problem("--gravity", positive, gravity);
+  if (!(time_step > 0.0) || !std::isfinite(time_step)) return problem("time step", positive, time_step);
+  if (jobs < 1) return problem("--jobs", "must be >= 1", jobs);
   return {};
 }
 
@@ -388,7 +382,10 @@ void write_observability_report(const ObservabilityReport& report, const io::Pap
   fs::create_directories(output_dir);
   const fs::path dir(output_dir);
   const ObservabilityOptions& o = report.options;
-  write_text_file((dir / "ranks.md").string(), format_observability_report(report, paper));
+  auto write = [&dir](const char* name, const std::string& text) {
+    io::write_file_atomically((dir / name).string(), text, "observability report");
+  };
+  write("ranks.md", format_observability_report(report, paper));
 
   std::string csv =
       "set,paper_key,paper,min,max,rest_min,rest_max,contact_min,contact_max,airborne_min,"
@@ -412,7 +409,7 @@ void write_observability_report(const ObservabilityReport& report, const io::Pap
            "," + full(s.largest_rejected) + "," + std::to_string(s.close_calls) + "," +
            std::to_string(s.all.count) + "\n";
   }
-  write_text_file((dir / "ranks.csv").string(), csv);
+  write("ranks.csv", csv);
 
   // JSON keyed like configs/paper_tables.yaml, then the details.
   std::string json = "{\n";
@@ -462,7 +459,7 @@ void write_observability_report(const ObservabilityReport& report, const io::Pap
             ", \"close_calls\": " + std::to_string(s.close_calls) + "}";
   }
   json += "\n  ]\n}\n";
-  write_text_file((dir / "ranks.json").string(), json);
+  write("ranks.json", json);
 
   std::string runs = "scenario,samples,rest_samples,airborne_samples";
   for (const SetObservability& s : report.sets) runs += "," + s.set + "_min," + s.set + "_max";
@@ -473,7 +470,7 @@ void write_observability_report(const ObservabilityReport& report, const io::Pap
     for (const RankRange& rr : r.sets) runs += "," + range_csv(rr);
     runs += "\n";
   }
-  write_text_file((dir / "runs.csv").string(), runs);
+  write("runs.csv", runs);
 }
 
 }  // namespace ridesense::pipeline

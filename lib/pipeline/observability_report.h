@@ -32,7 +32,9 @@ struct ObservabilityOptions {
   /// Also the stacked-SVD rank and the naive raw-O rank at `tolerance` (several times the run time).
   bool cross_check = false;
   int jobs = 1;
-  std::string validate() const;  ///< empty if valid, else a one-line reason naming the option
+  /// Empty if valid, else a one-line reason naming the observability flag and the value:
+  /// "--stride-ms: must be a finite number > 0 (got 0)" (the stride in ms, as the flag gives it).
+  std::string validate() const;
 };
 
 /// Min and max of a set of ranks; empty (count 0) prints as "-".
@@ -126,7 +128,8 @@ std::string format_observability_report(const ObservabilityReport& report,
                                         const io::PaperTables& paper);
 
 /// Writes ranks.md, ranks.csv, ranks.json (keyed like configs/paper_tables.yaml:
-/// table8_observability_rank.imu -> "19-21") and runs.csv into `output_dir` (temp + rename).
+/// table8_observability_rank.imu -> "19-21") and runs.csv into `output_dir`, each by
+/// io::write_file_atomically (a failed write leaves no part of that file and no temporary).
 void write_observability_report(const ObservabilityReport& report, const io::PaperTables& paper,
                                 const std::string& output_dir);
 

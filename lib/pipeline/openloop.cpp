@@ -1,6 +1,7 @@
 #include "pipeline/openloop.h"
 
 #include <algorithm>
+#include <exception>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include "io/paper_tables.h"
 #include "io/reference_file.h"
 #include "io/text_file.h"
+#include "pipeline/output_error.h"
 #include "reduced/open_loop.h"
 
 namespace ridesense::pipeline {
@@ -94,8 +96,10 @@ OpenLoopRun validate_one(const reduced::ReducedModel& model, const std::string& 
   run.rmse[4] = evaluation::mean_corner_rmse(rl_est, rl_ref);
   run.max_abs[4] = evaluation::mean_corner_max_abs(rl_est, rl_ref);
   if (options.write_trajectories)
-    write_trajectory((fs::path(options.output_dir) / (ref.scenario_id + ".h5")).string(),
-                     ref.scenario_id, traj);
+    write_output([&] {
+      write_trajectory((fs::path(options.output_dir) / (ref.scenario_id + ".h5")).string(),
+                       ref.scenario_id, traj);
+    });
   return run;
 }
 
@@ -120,19 +124,27 @@ Table6 run_open_loop_validation(const reduced::ReducedModel& model, const OpenLo
     if (e.path().extension() == ".h5") files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
   if (files.empty()) throw std::invalid_argument(options.data_dir + ": no reference files (*.h5)");
-  fs::create_directories(options.output_dir);
+  // Inputs, then the output folder, before any run (G4). A file whose fingerprint cannot be
+  // read is read in full, which throws the precise reason.
+  for (const std::string& path : files)
+    if (!io::existing_reference_fingerprint(path)) (void)io::read_reference_file(path);
+  io::ensure_writable_folder(options.output_dir, "--out");
   Table6 table;
   table.runs.resize(files.size());
   std::atomic<std::size_t> next{0};
   std::mutex error_mutex;
-  std::string first_error;
+  std::exception_ptr first_error;  // rethrown as it is: its type decides the exit status
+  std::size_t first_error_run = files.size();
   auto worker = [&]() {
     for (std::size_t k = next++; k < files.size(); k = next++) {
       try {
         table.runs[k] = validate_one(model, files[k], options);
-      } catch (const std::exception& e) {
+      } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
-        if (first_error.empty()) first_error = e.what();
+        if (k < first_error_run) {  // the first in file order, whatever the job count
+          first_error = std::current_exception();
+          first_error_run = k;
+        }
       }
     }
   };
@@ -140,7 +152,7 @@ Table6 run_open_loop_validation(const reduced::ReducedModel& model, const OpenLo
   for (int j = 1; j < std::max(1, options.jobs); ++j) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
-  if (!first_error.empty()) throw std::runtime_error(first_error);
+  if (first_error) std::rethrow_exception(first_error);
   for (int s = 0; s < 5; ++s) {
     std::vector<double> r, m;
     for (const auto& run : table.runs) {
@@ -151,6 +163,13 @@ Table6 run_open_loop_validation(const reduced::ReducedModel& model, const OpenLo
     table.max_abs[s] = evaluation::aggregate(m);
   }
   return table;
+}
+
+void check_paper_table6(const std::string& paper_tables_path) {
+  const io::PaperTables paper = io::PaperTables::load(paper_tables_path);
+  for (const char* signal : kTable6Signals)
+    for (const char* metric : {".rmse", ".max_abs"})
+      (void)paper.triple(std::string("table6_reduced_vs_reference.") + signal + metric);
 }
 
 std::string format_table6(const Table6& table, const std::string& paper_tables_path) {

@@ -36,9 +36,16 @@ struct OpenLoopOptions {
   int jobs = 1;
 };
 
-/// Runs every reference file of the folder; throws io::Hdf5Error for an unreadable file and
-/// std::invalid_argument for an empty folder.
+/// Runs every reference file of the folder. Before any run: every file is checked to be a
+/// complete reference file (io::Hdf5Error naming the file) and the output folder is created and
+/// probed (std::runtime_error), so that a bad input leaves no output behind (docs/bad_inputs.md,
+/// G4). A run that fails later rethrows its own exception (io::Hdf5Error for a damaged table).
+/// std::invalid_argument for a missing or empty folder.
 Table6 run_open_loop_validation(const reduced::ReducedModel& model, const OpenLoopOptions& options);
+
+/// Loads the paper's tables and looks up every Table 6 entry format_table6 prints: a malformed
+/// file or entry is an io::ConfigError now, before the work (G5).
+void check_paper_table6(const std::string& paper_tables_path);
 
 /// Table 6 as Markdown, ours beside the paper's (from configs/paper_tables.yaml) with the ratio.
 std::string format_table6(const Table6& table, const std::string& paper_tables_path);

@@ -417,6 +417,9 @@ std::vector<std::pair<std::string, double>> read_timing(const std::string& path)
 
 Report build_report(const ReportOptions& o, std::ostream* log) {
   const auto t0 = std::chrono::steady_clock::now();
+  // A folder without results is a report of "not run" tables; no folder at all is a typo (G20).
+  if (!fs::is_directory(o.results_dir))
+    throw std::invalid_argument("--results: " + o.results_dir + ": not a folder");
   const io::PaperTables paper = io::PaperTables::load(o.paper_path);
   ReferenceSet refs(o.reference_dir);
   Report report;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <mutex>
 #include <thread>
+#include <utility>
 
 #include "pipeline/estimation.h"
 
@@ -28,11 +29,21 @@ void parallel_for(std::size_t n, int jobs, Work work) {
 }  // namespace
 
 std::string TuneOptions::validate() const {
-  for (double v : {zcg_dummy_variance, zr_dummy_variance, initial_variance_position, initial_variance_rate})
-    if (!(v > 0.0) || !std::isfinite(v)) return "variances must be finite and > 0";
-  if (search_iterations < 1) return "search_iterations must be >= 1";
-  if (!(search_decades > 0.0)) return "search_decades must be > 0";
-  if (jobs < 1) return "jobs must be >= 1";
+  auto problem = [](const char* flag, const char* rule, double value) {
+    char b[160];
+    std::snprintf(b, sizeof b, "%s: must be %s (got %g)", flag, rule, value);
+    return std::string(b);
+  };
+  const std::pair<const char*, double> variances[] = {{"--zcg-variance", zcg_dummy_variance},
+                                                      {"--zr-variance", zr_dummy_variance},
+                                                      {"--p0-position", initial_variance_position},
+                                                      {"--p0-rate", initial_variance_rate}};
+  for (const auto& [flag, v] : variances)
+    if (!(v > 0.0) || !std::isfinite(v)) return problem(flag, "a finite number > 0", v);
+  if (search_iterations < 1) return problem("--iterations", ">= 1", search_iterations);
+  if (!(search_decades > 0.0) || !std::isfinite(search_decades))
+    return problem("--decades", "a finite number > 0", search_decades);
+  if (jobs < 1) return problem("--jobs", ">= 1", jobs);
   return {};
 }
 
@@ -79,8 +90,8 @@ estimation::TuningParameters tune_estimators(const reduced::ReducedModel& model,
                                              const vehicle::SensorParameters& sensors,
                                              double gravity, const TuneOptions& options,
                                              std::ostream* log) {
-  if (const std::string r = options.validate(); !r.empty()) throw std::invalid_argument("tuneq: " + r);
-  if (calibration.empty()) throw std::invalid_argument("tuneq: no calibration runs");
+  if (const std::string r = options.validate(); !r.empty()) throw std::invalid_argument(r);
+  if (calibration.empty()) throw std::invalid_argument("no calibration runs");
   estimation::TuningParameters t;
   t.zcg_dummy_variance = options.zcg_dummy_variance;
   t.zr_dummy_variance = options.zr_dummy_variance;

@@ -26,6 +26,8 @@ struct TuneOptions {
   double search_decades = 3.0;        ///< search sigma^2 in eq64 * 10^[-d, +d]
   bool optimise = true;               ///< false: keep the eq. 64 value
   int jobs = 1;
+  /// Empty if valid, else a one-line reason naming the tuneq flag and the value:
+  /// "--zcg-variance: must be a finite number > 0 (got 0)".
   std::string validate() const;
 };
 

@@ -1,7 +1,9 @@
 #include "reduced/fit.h"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -56,7 +58,7 @@ void fit_constraints(const multibody::VehicleModel& model, const FitOptions& opt
   for (int i = 0; i < 4; ++i) {
     const std::size_t n = outputs[i].size();
     if (n < 4 * static_cast<std::size_t>(Quad::kTerms))
-      throw std::runtime_error("fitmodel: too few converged samples for f* of corner " +
+      throw std::runtime_error("too few converged samples for f* of corner " +
                                std::string(vehicle::kCornerNames[i]));
     Eigen::MatrixXd a(n, Quad::kTerms);
     Eigen::VectorXd b(n);
@@ -79,13 +81,23 @@ void fit_constraints(const multibody::VehicleModel& model, const FitOptions& opt
 }  // namespace
 
 std::string FitOptions::validate() const {
-  auto finite = [](double v) { return std::isfinite(v); };
-  if (!finite(travel_min) || !finite(travel_max) || !(travel_min < 0.0 && travel_max > 0.0))
-    return "travel range must contain 0 (travel_min < 0 < travel_max)";
-  if (travel_points < 5) return "travel_points must be >= 5";
-  for (double h : {constraint_heave, constraint_roll, constraint_pitch, constraint_wheel})
-    if (!finite(h) || h <= 0.0) return "constraint half-widths must be finite and > 0";
-  if (constraint_samples < 100) return "constraint_samples must be >= 100";
+  auto problem = [](const char* flag, const char* rule, double value) {
+    char b[160];
+    std::snprintf(b, sizeof b, "%s: must be %s (got %g)", flag, rule, value);
+    return std::string(b);
+  };
+  if (!(travel_min < 0.0) || !std::isfinite(travel_min))
+    return problem("--travel-min", "a finite number < 0", travel_min);
+  if (!(travel_max > 0.0) || !std::isfinite(travel_max))
+    return problem("--travel-max", "a finite number > 0", travel_max);
+  if (travel_points < 5) return problem("--travel-points", ">= 5", travel_points);
+  const std::pair<const char*, double> half_widths[] = {{"--constraint-heave", constraint_heave},
+                                                        {"--constraint-roll", constraint_roll},
+                                                        {"--constraint-pitch", constraint_pitch},
+                                                        {"--constraint-wheel", constraint_wheel}};
+  for (const auto& [flag, h] : half_widths)
+    if (!(h > 0.0) || !std::isfinite(h)) return problem(flag, "a finite number > 0", h);
+  if (constraint_samples < 100) return problem("--constraint-samples", ">= 100", constraint_samples);
   return {};
 }
 
@@ -98,15 +110,15 @@ Mat7 ride_block(const multibody::GenMat& m) {
 
 FitResult fit_reduced_model(const multibody::VehicleModel& model, const FitOptions& options) {
   if (const std::string reason = options.validate(); !reason.empty())
-    throw std::invalid_argument("fitmodel: " + reason);
+    throw std::invalid_argument(reason);
   FitResult result;
   ReducedModelParameters& p = result.parameters;
   multibody::VehicleData data(model);
   const multibody::StaticEquilibrium eq = multibody::solve_static_equilibrium(model, data);
-  if (!eq.converged) throw std::runtime_error("fitmodel: no static equilibrium");
+  if (!eq.converged) throw std::runtime_error("no static equilibrium of the vehicle");
   if (multibody::evaluate(model, data, eq.z, multibody::GenVec::Zero(), kFlat) !=
       multibody::EvaluationStatus::kOk)
-    throw std::runtime_error("fitmodel: evaluation at static equilibrium failed");
+    throw std::runtime_error("evaluation at static equilibrium failed");
   for (int a = 0; a < 7; ++a) {
     p.gravity_force[a] = data.force_gravity[kRide[a]];  // eq. 15
     p.z_static[a] = eq.z[kRide[a]];

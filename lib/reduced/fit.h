@@ -33,7 +33,9 @@ struct FitOptions {
   int constraint_samples = 1500;
   std::uint64_t seed = 20260183;
 
-  std::string validate() const;  ///< empty if valid, else a one-line reason naming the option
+  /// Empty if valid, else a one-line reason naming the fitmodel flag and the value:
+  /// "--travel-points: must be >= 5 (got 1)".
+  std::string validate() const;
 };
 
 /// One multibody sample against its fitted polynomial (for plots, scripts/plot_fit.py).

@@ -17,10 +17,36 @@ rs_log() {
   printf '%s: %s\n' "${tag}" "$*" >&2
 }
 
-# rs_die <tag> <message...>: one line on stderr, then exit 1.
+# rs_die <tag> <message...>: one line on stderr, then exit 1 (a failed run or write).
 rs_die() {
   rs_log "$@"
   exit 1
+}
+
+# rs_bad_input_die <tag> <message...>: one line on stderr, then exit 2 (an input file or folder
+# that is missing or cannot be used).
+rs_bad_input_die() {
+  rs_log "$@"
+  exit 2
+}
+
+# rs_usage_die <tag> <message...>: "<tag>: <message> (see --help)" on stderr, then exit 2 (a bad
+# or missing argument; the message names the flag and the value).
+rs_usage_die() {
+  local tag="$1"
+  shift
+  rs_bad_input_die "${tag}" "$* (see --help)"
+}
+
+# rs_need_value <tag> <flag> <number of arguments left, the flag included>: a usage error unless
+# the flag has a value after it.
+rs_need_value() {
+  (($3 >= 2)) || rs_usage_die "$1" "$2 needs a value"
+}
+
+# rs_require_positive_int <tag> <flag> <value>: a usage error unless value is an integer >= 1.
+rs_require_positive_int() {
+  rs_is_positive_int "$3" || rs_usage_die "$1" "$2 expects a positive integer, got '$3'"
 }
 
 # rs_now_us: wall-clock time in microseconds (integer). EPOCHREALTIME uses the

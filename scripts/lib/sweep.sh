@@ -1,4 +1,4 @@
-# shellcheck shell=bash
+# shellcheck shell=bash disable=SC2034  # the rs_sweep_ globals are read by the sweep scripts
 # Shared driver of the sweep scripts (scripts/sweep_*.sh). Source it after lib/common.sh.
 #
 # A sweep is a list of independent shell commands, one per line, written to
@@ -20,6 +20,7 @@ rs_sweep_models=models
 rs_sweep_bin=build/apps
 rs_sweep_list_only=0
 rs_sweep_retry_failed=0
+rs_sweep_jobs_file=""  # set by rs_sweep_write_jobs
 
 rs_sweep_usage() {
   cat <<EOF
@@ -34,35 +35,65 @@ rs_sweep_usage() {
 EOF
 }
 
-# rs_sweep_parse_args <tag> "$@": parses the common options; exits on a bad one.
+# rs_sweep_help <script> <last line of its header comment> [option line...]: the help of a sweep
+# script: its header comment, its own options, then the common ones.
+rs_sweep_help() {
+  local script="$1" last="$2"
+  shift 2
+  sed -n "2,${last}p" "${script}" | sed 's/^# \{0,1\}//'
+  echo "options:"
+  (($# == 0)) || printf '  %s\n' "$@"
+  rs_sweep_usage
+}
+
+# rs_sweep_parse_args <tag> "$@": parses the common options; a bad one is a usage error (exit 2).
+# Returns 2 for --help (the caller prints its help).
 rs_sweep_parse_args() {
   local tag="$1"
   shift
   while (($# > 0)); do
     case "$1" in
-      --jobs) (($# >= 2)) || rs_die "${tag}" "--jobs needs a value"; rs_sweep_jobs="$2"; shift ;;
-      --results) (($# >= 2)) || rs_die "${tag}" "--results needs a value"; rs_sweep_results="$2"; shift ;;
-      --data) (($# >= 2)) || rs_die "${tag}" "--data needs a value"; rs_sweep_data="$2"; shift ;;
-      --models) (($# >= 2)) || rs_die "${tag}" "--models needs a value"; rs_sweep_models="$2"; shift ;;
-      --bin) (($# >= 2)) || rs_die "${tag}" "--bin needs a value"; rs_sweep_bin="$2"; shift ;;
+      --jobs) rs_need_value "${tag}" "$1" $#; rs_sweep_jobs="$2"; shift ;;
+      --results) rs_need_value "${tag}" "$1" $#; rs_sweep_results="$2"; shift ;;
+      --data) rs_need_value "${tag}" "$1" $#; rs_sweep_data="$2"; shift ;;
+      --models) rs_need_value "${tag}" "$1" $#; rs_sweep_models="$2"; shift ;;
+      --bin) rs_need_value "${tag}" "$1" $#; rs_sweep_bin="$2"; shift ;;
       --list) rs_sweep_list_only=1 ;;
       --retry-failed) rs_sweep_retry_failed=1 ;;
       -h | --help) return 2 ;;
-      *) rs_die "${tag}" "unknown argument '$1' (see --help)" ;;
+      *) rs_usage_die "${tag}" "unknown argument '$1'" ;;
     esac
     shift
   done
-  rs_is_positive_int "${rs_sweep_jobs}" || rs_die "${tag}" "--jobs expects a positive integer, got '${rs_sweep_jobs}'"
+  rs_require_positive_int "${tag}" --jobs "${rs_sweep_jobs}"
   return 0
 }
 
-# rs_sweep_require <tag> <file or folder>...: each must exist (the inputs of the sweep).
+# rs_sweep_require <tag> <file or folder>...: each must exist (the inputs of the sweep), else
+# exit 2 naming it. Call it before anything is written. With --list nothing is checked (the job
+# list may name a cluster's paths).
 rs_sweep_require() {
   local tag="$1" p
   shift
+  ((rs_sweep_list_only)) && return 0
   for p in "$@"; do
-    [[ -e "${p}" ]] || rs_die "${tag}" "${p}: missing (run scripts/reproduce.sh, or pass --data/--models/--bin)"
+    [[ -e "${p}" ]] || rs_bad_input_die "${tag}" "${p}: missing (run scripts/reproduce.sh, or pass --data/--models/--bin)"
   done
+}
+
+# rs_sweep_write_jobs <name> <function>: writes what <function> prints, one job a line, to the job
+# list <results>/sweeps/<name>/jobs.txt (through a .tmp and a rename) and sets rs_sweep_jobs_file.
+# With --list it then prints the list and exits 0.
+rs_sweep_write_jobs() {
+  local name="$1" generate="$2"
+  rs_sweep_jobs_file="${rs_sweep_results}/sweeps/${name}/jobs.txt"
+  mkdir -p "$(dirname "${rs_sweep_jobs_file}")"
+  "${generate}" > "${rs_sweep_jobs_file}.tmp"
+  mv -f "${rs_sweep_jobs_file}.tmp" "${rs_sweep_jobs_file}"
+  if ((rs_sweep_list_only)); then
+    cat "${rs_sweep_jobs_file}"
+    exit 0
+  fi
 }
 
 # rs_sweep_run <tag> <name> <jobs file>: runs the job list with GNU parallel (resuming), then

@@ -328,7 +328,7 @@ mk in/v_off_choice.yaml $V -e 's/^hardpoint_frame: .*/hardpoint_frame: off/'
 E id=V16 what="YAML 1.1 boolean 'off' for a choice" file=in/v_off_choice.yaml: place="hardpoint_frame: not an allowed value" value="got off" \
   -- "$MBSIM" static --vehicle in/v_off_choice.yaml
 mk in/v_yes_string.yaml $V -e 's/^name: .*/name: yes/'
-E id=V17 what="YAML 1.1 boolean 'yes' for a string (name)" gap=G12 file=in/v_yes_string.yaml: place=name value="got yes" \
+E id=V17 what="YAML 1.1 boolean 'yes' for a string (name)" file=in/v_yes_string.yaml: place=name value="got yes" \
   -- "$MBSIM" static --vehicle in/v_yes_string.yaml
 mk in/v_nan.yaml $V -e 's/^chassis: {mass_kg: 1450,/chassis: {mass_kg: .nan,/'
 E id=V18 what=".nan" file=in/v_nan.yaml: place="chassis.mass_kg: not finite" value="got .nan" \
@@ -487,7 +487,7 @@ scn bad_id "runs:" "  - {id: 'a/b', shape: flat, speed_mps: 5.0, duration_s: 2.0
 E id=C15 what="id with a '/'" file=in/c_bad_id.yaml: place="runs[0].id: invalid scenario id" value="got a/b" out=out/C15 \
   -- "${GEN[@]}" --scenarios in/c_bad_id.yaml --out out/C15
 scn id_on "runs:" "  - {id: on, shape: flat, speed_mps: 5.0, duration_s: 2.0}"
-E id=C16 what="YAML 1.1 boolean 'on' as the id (a string)" gap=G12 file=in/c_id_on.yaml: place=runs[0].id value="got on" out=out/C16 \
+E id=C16 what="YAML 1.1 boolean 'on' as the id (a string)" file=in/c_id_on.yaml: place=runs[0].id value="got on" out=out/C16 \
   -- "${GEN[@]}" --scenarios in/c_id_on.yaml --out out/C16
 scn id_null "runs:" "  - {id: ~, shape: flat, speed_mps: 5.0, duration_s: 2.0}"
 E id=C17 what="null id" file=in/c_id_null.yaml: place="runs[0].id: not a string" value="got null" out=out/C17 \
@@ -601,7 +601,7 @@ mk in/t_unknown.yaml $T -e '/^process_noise_pairs/a extra_key: 1'
 E id=T11 what="unknown key" file=in/t_unknown.yaml: place="extra_key: unknown key" value="got extra_key" out=out/T11 \
   -- "${EK[@]}" --tuning in/t_unknown.yaml --out out/T11
 head -n $(($(line $T '^  - name: "imu\+deflection"') - 1)) $T >in/t_imu_only.yaml
-E id=T12 what="estimator imu+deflection not in the file (cut between the estimators)" gap=G15 file=in/t_imu_only.yaml place=estimators value='imu+deflection' out=out/T12 \
+E id=T12 what="estimator imu+deflection not in the file (cut between the estimators)" file=in/t_imu_only.yaml place=estimators value='imu+deflection' out=out/T12 \
   -- "${EK[@]}" --tuning in/t_imu_only.yaml --estimator imu+deflection --out out/T12
 E id=T13 what="missing file" file=in/no_such_tuning.yaml: place="(document): cannot read the file" value="got no such file" out=out/T13 \
   -- "${EK[@]}" --tuning in/no_such_tuning.yaml --out out/T13
@@ -614,14 +614,14 @@ mk in/p_duplicate.yaml $P -e '/^table1_hardpoints_mm:/i table2_mass_inertia: {}'
 E id=P02 what="duplicate table" file=in/p_duplicate.yaml: place="table2_mass_inertia: duplicate key" value=- out=out/P02 \
   -- "$BIN/evaluate" report --results res --reference ref --paper in/p_duplicate.yaml --out out/P02
 mk in/p_nan.yaml $P -e '/^table11_rmse_asymmetric:/,/pitch:/s/pitch: *\[\([^,]*\), [^,]*,/pitch: [\1, .nan,/'
-E id=P03 what=".nan in a triple the tool prints (Table 11)" gap=G5 file=in/p_nan.yaml: place="table11_rmse_asymmetric.estimator1.pitch[1]: not a number" value="got .nan" out=out/P03 \
+E id=P03 what=".nan in a triple the tool prints (Table 11)" file=in/p_nan.yaml: place="table11_rmse_asymmetric.estimator1.pitch[1]: not a number" value="got .nan" out=out/P03 \
   -- "$BIN/ekf-run" ref --model $M --tuning $T --paper in/p_nan.yaml --jobs 1 --quiet --out out/P03
 mk in/p_pair.yaml $P -e '/^table11_rmse_asymmetric:/,/pitch:/s/pitch: *\[\([^,]*\), [^,]*, \([^]]*\)\]/pitch: [\1, \2]/'
-E id=P04 what="2 numbers where a triple is expected" gap=G8 file=in/p_pair.yaml: place="table11_rmse_asymmetric.estimator1.pitch: not a triple" value="got a sequence of 2 items" out=out/P04 \
+E id=P04 what="2 numbers where a triple is expected" file=in/p_pair.yaml: place="table11_rmse_asymmetric.estimator1.pitch: not a triple" value="got a sequence of 2 items" out=out/P04 \
   -- "$BIN/evaluate" report --results res --reference ref --paper in/p_pair.yaml --out out/P04
-E id=P05 what="a vehicle file given as the paper tables" gap=G6 file=$V place=format value=ridesense-vehicle out=out/P05 \
+E id=P05 what="a vehicle file given as the paper tables" file=$V place=format value=ridesense-vehicle out=out/P05 \
   -- "$BIN/ekf-run" ref --model $M --tuning $T --paper $V --jobs 1 --quiet --out out/P05
-E id=P06 what="missing file" gap=G5 file=in/no_such_paper.yaml: place="(document): cannot read the file" value="got no such file" out=out/P06 \
+E id=P06 what="missing file" file=in/no_such_paper.yaml: place="(document): cannot read the file" value="got no such file" out=out/P06 \
   -- "$BIN/fitmodel" openloop --model $M --vehicle $V --data ref --paper in/no_such_paper.yaml --jobs 1 --out out/P06
 
 # --- 7. reference files (HDF5, format ridesense-reference) --------------------------------------
@@ -702,7 +702,7 @@ OL=("$BIN/fitmodel" openloop --model $M --vehicle $V --paper $P --jobs 1)
 EVT=("$BIN/evaluate" table res/baseline)
 E id=R01 what="truncated (head -c 300000)" file=h/r_truncated/$ID.h5: place="cannot open: truncated, corrupt or unreadable HDF5 file" value="truncated file: eof = 300000" out=out/R01 \
   -- "${TQ[@]}" --data h/r_truncated --out out/R01/t.yaml
-E id=R02 what="truncated, given to ekf-run" gap=G3 file=h/r_truncated/$ID.h5: place="cannot open" value="eof = 300000" out=out/R02 \
+E id=R02 what="truncated, given to ekf-run" file=h/r_truncated/$ID.h5: place="cannot open" value="eof = 300000" out=out/R02 \
   -- "${EK[@]}" h/r_truncated --out out/R02
 E id=R03 what="foreign: an estimate file in the reference folder" file=h/r_foreign/$ID.h5: place='/: attribute "format"' value='is "ridesense-estimate"' out=out/R03 \
   -- "${OB[@]}" --data h/r_foreign --out out/R03
@@ -726,11 +726,11 @@ E id=R12 what="a dataset missing (h5py)" needs=h5py file=h/r_no_dataset/$ID.h5: 
   -- "${EVT[@]}" --reference h/r_no_dataset
 E id=R13 what="scenario_id attribute missing (h5py)" needs=h5py file=h/r_no_id/$ID.h5: place='/: attribute "scenario_id" missing' value=- out=out/R13 \
   -- "${TQ[@]}" --data h/r_no_id --out out/R13/t.yaml
-E id=R14 what="NaN sample in /truth/z (h5py), observability" needs=h5py gap=G7 rc=2 file=h/r_nan/$ID.h5 place=/truth/z value=nan out=out/R14 \
+E id=R14 what="NaN sample in /truth/z (h5py), observability" needs=h5py rc=2 file=h/r_nan/$ID.h5 place=/truth/z value=nan out=out/R14 \
   -- "${OB[@]}" --data h/r_nan --out out/R14
-E id=R15 what="NaN sample in /truth/z (h5py), open loop" needs=h5py gap=G7 file=h/r_nan/$ID.h5 place=/truth/z value=nan out=out/R15 \
+E id=R15 what="NaN sample in /truth/z (h5py), open loop" needs=h5py file=h/r_nan/$ID.h5 place=/truth/z value=nan out=out/R15 \
   -- "${OL[@]}" --data h/r_nan --out out/R15
-E id=R16 what="a truncated file beside a good one, open loop" gap=G4 file=h/r_mixed/bump_v9.0_h0.05_l0.50_left.h5: place="cannot open" value="eof = 300000" out=out/R16 \
+E id=R16 what="a truncated file beside a good one, open loop" file=h/r_mixed/bump_v9.0_h0.05_l0.50_left.h5: place="cannot open" value="eof = 300000" out=out/R16 \
   -- "${OL[@]}" --data h/r_mixed --out out/R16
 E id=R17 what="truncated, checked by mbsim summary (report on stdout, exit 1)" rc=1 stream=stdout file="h/r_truncated/$ID.h5: cannot open" place=unreadable value="eof = 300000" \
   -- "$MBSIM" summary h/r_truncated
@@ -788,7 +788,7 @@ E id=O06 what="--timing file missing" file=no_such_timing.txt: place="cannot rea
 printf 'generate abc\n' >in/timing_bad.txt
 E id=O07 what="--timing line not '<stage> <seconds>'" file=in/timing_bad.txt:1: place="expected '<stage> <seconds>'" value="got 'generate abc'" out=out/O07 \
   -- "${EVR[@]}" --results res --timing in/timing_bad.txt --out out/O07
-E id=O08 what="--results folder missing" gap=G20 file=no_such_folder place=--results value=- out=out/O08 \
+E id=O08 what="--results folder missing" file=no_such_folder place=--results value=- out=out/O08 \
   -- "${EVR[@]}" --results no_such_folder --out out/O08
 E id=O09 what="--reference folder missing" file=no_such_folder: place="not a folder of reference files" value=- out=out/O09 \
   -- "$BIN/evaluate" report --reference no_such_folder --paper $P --results res --out out/O09
@@ -803,10 +803,10 @@ E id=F05 what="NaN noise scale" file=- place=--accelerometer-noise-scale value="
 E id=F06 what="infinite noise scale" file=- place=--deflection-noise-scale value="got inf" out=out/F06 -- "${GEN[@]}" --out out/F06 --deflection-noise-scale inf
 E id=F07 what="unknown flag" file=- place=--bogus value=- out=out/F07 -- "${GEN[@]}" --out out/F07 --bogus
 E id=F08 what="no subcommand" file=- place="A subcommand is required" value=- -- "$MBSIM"
-E id=F09 what="mbsim static --speed nan" gap=G13 file=- place=--speed value=nan -- "$MBSIM" static --vehicle $V --speed nan
-E id=F10 what="mbsim static --speed inf" gap=G13 file=- place=--speed value=inf -- "$MBSIM" static --vehicle $V --speed inf
+E id=F09 what="mbsim static --speed nan" file=- place=--speed value=nan -- "$MBSIM" static --vehicle $V --speed nan
+E id=F10 what="mbsim static --speed inf" file=- place=--speed value=inf -- "$MBSIM" static --vehicle $V --speed inf
 E id=F11 what="mbsim kinematics --corner XX" file=- place=--corner value="got XX" out=out/F11 -- "$MBSIM" kinematics --vehicle $V --corner XX -o out/F11/k.csv
-E id=F12 what="mbsim kinematics --min above --max" gap=G14 file=- place="--min must be below --max" value="0.1" out=out/F12 -- "$MBSIM" kinematics --vehicle $V --min 0.1 --max 0 -o out/F12/k.csv
+E id=F12 what="mbsim kinematics --min above --max" file=- place="--min: must be below --max" value="got --min 0.1" out=out/F12 -- "$MBSIM" kinematics --vehicle $V --min 0.1 --max 0 -o out/F12/k.csv
 E id=F13 what="mbsim kinematics --points 1" file=- place=--points value="Value 1 not in range 2 to 100000" -- "$MBSIM" kinematics --vehicle $V --points 1
 E id=F14 what="mbsim kinematics --max inf" file=- place="travel range" value="inf" out=out/F14 -- "$MBSIM" kinematics --vehicle $V --max inf -o out/F14/k.csv
 E id=F15 what="mbsim kinematics beyond the mechanism's travel (a failed sweep: exit 1)" rc=1 file=- place="corner FL" value="did not converge" out=out/F15 -- "$MBSIM" kinematics --vehicle $V --min -5 --max 5 -o out/F15/k.csv
@@ -823,68 +823,68 @@ E id=F24 what="mbsim perturb --hardpoint-sigma nan" needs=perturb file=- place=-
 E id=F25 what="mbsim perturb --hardpoint-sigma 0.5: an unusable draw (exit 1)" needs=perturb rc=1 file=out/F25/p.yaml place="seed 1: the perturbed vehicle is unusable, no file written" value=- out=out/F25 -- "${PER[@]}" --seed 1 --out out/F25/p.yaml --hardpoint-sigma 0.5
 E id=F26 what="mbsim perturb without --seed" needs=perturb file=- place="--seed is required" value=- out=out/F26 -- "${PER[@]}" --out out/F26/p.yaml
 FIT=("$BIN/fitmodel" fit --vehicle $V --samples '')
-E id=F27 what="fitmodel fit --travel-points 1" gap=G14 file=- place=--travel-points value="got 1" out=out/F27 -- "${FIT[@]}" --out out/F27/m.yaml --travel-points 1
-E id=F28 what="fitmodel fit --travel-min above --travel-max" gap=G14 file=- place=--travel-min value="got 0.1" out=out/F28 -- "${FIT[@]}" --out out/F28/m.yaml --travel-min 0.1 --travel-max -0.1
-E id=F29 what="fitmodel fit --constraint-samples 10" gap=G14 file=- place=--constraint-samples value="got 10" out=out/F29 -- "${FIT[@]}" --out out/F29/m.yaml --constraint-samples 10
-E id=F30 what="fitmodel fit --constraint-heave 0" gap=G14 file=- place=--constraint-heave value="got 0" out=out/F30 -- "${FIT[@]}" --out out/F30/m.yaml --constraint-heave 0
-E id=F31 what="fitmodel fit --seed -1 (wraps to 2^64 - 1)" gap=G13 file=- place=--seed value=-1 out=out/F31 -- "${FIT[@]}" --out out/F31/m.yaml --seed -1
+E id=F27 what="fitmodel fit --travel-points 1" file=- place=--travel-points value="got 1" out=out/F27 -- "${FIT[@]}" --out out/F27/m.yaml --travel-points 1
+E id=F28 what="fitmodel fit --travel-min above --travel-max" file=- place=--travel-min value="got 0.1" out=out/F28 -- "${FIT[@]}" --out out/F28/m.yaml --travel-min 0.1 --travel-max -0.1
+E id=F29 what="fitmodel fit --constraint-samples 10" file=- place=--constraint-samples value="got 10" out=out/F29 -- "${FIT[@]}" --out out/F29/m.yaml --constraint-samples 10
+E id=F30 what="fitmodel fit --constraint-heave 0" file=- place=--constraint-heave value="got 0" out=out/F30 -- "${FIT[@]}" --out out/F30/m.yaml --constraint-heave 0
+E id=F31 what="fitmodel fit --seed -1 (wraps to 2^64 - 1)" file=- place=--seed value=-1 out=out/F31 -- "${FIT[@]}" --out out/F31/m.yaml --seed -1
 E id=F32 what="fitmodel fit --travel-points 2.5" file=- place=--travel-points value=2.5 out=out/F32 -- "${FIT[@]}" --out out/F32/m.yaml --travel-points 2.5
 E id=F33 what="fitmodel fit --travel-max 5: beyond the travel (a failed sweep: exit 1)" rc=1 file=- place="corner FL" value="did not converge" out=out/F33 -- "${FIT[@]}" --out out/F33/m.yaml --travel-max 5
 OL=("$BIN/fitmodel" openloop --model $M --vehicle $V --paper $P)
-E id=F34 what="fitmodel openloop --jobs 0" gap=G14 file=- place=--jobs value="got 0" out=out/F34 -- "${OL[@]}" --data ref --out out/F34 --jobs 0
+E id=F34 what="fitmodel openloop --jobs 0" file=- place=--jobs value="got 0" out=out/F34 -- "${OL[@]}" --data ref --out out/F34 --jobs 0
 E id=F35 what="fitmodel openloop --data: an empty folder" file=empty_folder place="no reference files (*.h5)" value=- out=out/F35 -- "${OL[@]}" --data empty_folder --out out/F35
 TQ=("$BIN/tuneq" --model $M --sensors $S --data ref --no-optimise)
-E id=F36 what="tuneq --calibration-every 0" gap=G14 file=- place=--calibration-every value="got 0" out=out/F36 -- "${TQ[@]}" --out out/F36/t.yaml --calibration-every 0
+E id=F36 what="tuneq --calibration-every 0" file=- place=--calibration-every value="got 0" out=out/F36 -- "${TQ[@]}" --out out/F36/t.yaml --calibration-every 0
 E id=F37 what="tuneq --calibration-offset beyond the runs" file=- place=--calibration-offset value=- out=out/F37 -- "${TQ[@]}" --out out/F37/t.yaml --calibration-offset 5
 E id=F38 what="tuneq --calibration-runs: an id not in the folder" file=ref/nope.h5 place="no such file" value=- out=out/F38 -- "${TQ[@]}" --out out/F38/t.yaml --calibration-runs nope
-E id=F39 what="tuneq --calibration-runs: the same id twice" gap=G16 file=- place=--calibration-runs value=$ID out=out/F39 -- "${TQ[@]}" --out out/F39/t.yaml --calibration-runs $ID $ID
-E id=F40 what="tuneq --zcg-variance 0" gap=G14 file=- place=--zcg-variance value="got 0" out=out/F40 -- "${TQ[@]}" --out out/F40/t.yaml --zcg-variance 0
-E id=F41 what="tuneq --p0-rate inf" gap=G14 file=- place=--p0-rate value="got inf" out=out/F41 -- "${TQ[@]}" --out out/F41/t.yaml --p0-rate inf
-E id=F42 what="tuneq --iterations 0" gap=G14 file=- place=--iterations value="got 0" out=out/F42 -- "$BIN/tuneq" --model $M --sensors $S --data ref --calibration-every 1 --out out/F42/t.yaml --iterations 0
-E id=F43 what="tuneq --decades -1" gap=G14 file=- place=--decades value="got -1" out=out/F43 -- "$BIN/tuneq" --model $M --sensors $S --data ref --calibration-every 1 --out out/F43/t.yaml --decades -1
-E id=F44 what="tuneq --jobs 0" gap=G14 file=- place=--jobs value="got 0" out=out/F44 -- "${TQ[@]}" --out out/F44/t.yaml --jobs 0
+E id=F39 what="tuneq --calibration-runs: the same id twice" file=- place=--calibration-runs value=$ID out=out/F39 -- "${TQ[@]}" --out out/F39/t.yaml --calibration-runs $ID $ID
+E id=F40 what="tuneq --zcg-variance 0" file=- place=--zcg-variance value="got 0" out=out/F40 -- "${TQ[@]}" --out out/F40/t.yaml --zcg-variance 0
+E id=F41 what="tuneq --p0-rate inf" file=- place=--p0-rate value="got inf" out=out/F41 -- "${TQ[@]}" --out out/F41/t.yaml --p0-rate inf
+E id=F42 what="tuneq --iterations 0" file=- place=--iterations value="got 0" out=out/F42 -- "$BIN/tuneq" --model $M --sensors $S --data ref --calibration-every 1 --out out/F42/t.yaml --iterations 0
+E id=F43 what="tuneq --decades -1" file=- place=--decades value="got -1" out=out/F43 -- "$BIN/tuneq" --model $M --sensors $S --data ref --calibration-every 1 --out out/F43/t.yaml --decades -1
+E id=F44 what="tuneq --jobs 0" file=- place=--jobs value="got 0" out=out/F44 -- "${TQ[@]}" --out out/F44/t.yaml --jobs 0
 E id=F45 what="tuneq --data: a missing folder" file=no_such_folder place="no such file or folder" value=- out=out/F45 -- "$BIN/tuneq" --model $M --sensors $S --data no_such_folder --no-optimise --out out/F45/t.yaml
 EK=("$BIN/ekf-run" ref --model $M --tuning $T --paper $P --quiet)
 E id=F46 what="ekf-run --estimator foo" file=- place=--estimator value=foo out=out/F46 -- "${EK[@]}" --out out/F46 --estimator foo
-E id=F47 what="ekf-run --noise-scale -1" gap=G14 file=- place=--noise-scale value="got -1" out=out/F47 -- "${EK[@]}" --out out/F47 --noise-scale -1
-E id=F48 what="ekf-run --imu-noise-scale nan" gap=G14 file=- place=--imu-noise-scale value="got nan" out=out/F48 -- "${EK[@]}" --out out/F48 --imu-noise-scale nan
+E id=F47 what="ekf-run --noise-scale -1" file=- place=--noise-scale value="got -1" out=out/F47 -- "${EK[@]}" --out out/F47 --noise-scale -1
+E id=F48 what="ekf-run --imu-noise-scale nan" file=- place=--imu-noise-scale value="got nan" out=out/F48 -- "${EK[@]}" --out out/F48 --imu-noise-scale nan
 E id=F49 what="ekf-run --contact-rate-variance 0" file=- place=--contact-rate-variance value="got 0" out=out/F49 -- "${EK[@]}" --out out/F49 --contact-rate-variance 0
 E id=F50 what="ekf-run --zr-variance -1" file=- place=--zr-variance value="got -1" out=out/F50 -- "${EK[@]}" --out out/F50 --zr-variance -1
 E id=F51 what="ekf-run --zcg-variance nan" file=- place=--zcg-variance value="got nan" out=out/F51 -- "${EK[@]}" --out out/F51 --zcg-variance nan
-E id=F52 what="ekf-run --jobs 0" gap=G14 file=- place=--jobs value="got 0" out=out/F52 -- "${EK[@]}" --out out/F52 --jobs 0
+E id=F52 what="ekf-run --jobs 0" file=- place=--jobs value="got 0" out=out/F52 -- "${EK[@]}" --out out/F52 --jobs 0
 E id=F53 what="ekf-run: an input that does not exist" file=no_such_file.h5 place="no such file or folder" value=- out=out/F53 -- "$BIN/ekf-run" no_such_file.h5 --model $M --tuning $T --paper $P --quiet --out out/F53
 OB=("$BIN/observability" --model $M --data ref --paper $P)
-E id=F54 what="observability --stride-ms 0" gap=G14 file=- place=--stride-ms value="got 0" out=out/F54 -- "${OB[@]}" --out out/F54 --stride-ms 0
-E id=F55 what="observability --tolerance 2" gap=G14 file=- place=--tolerance value="got 2" out=out/F55 -- "${OB[@]}" --out out/F55 --tolerance 2
+E id=F54 what="observability --stride-ms 0" file=- place=--stride-ms value="got 0" out=out/F54 -- "${OB[@]}" --out out/F54 --stride-ms 0
+E id=F55 what="observability --tolerance 2" file=- place=--tolerance value="got 2" out=out/F55 -- "${OB[@]}" --out out/F55 --tolerance 2
 E id=F56 what="observability --sensitivity abc" file=- place=--sensitivity value="'abc'" out=out/F56 -- "${OB[@]}" --out out/F56 --sensitivity abc
 E id=F57 what="observability --sensitivity with an empty item" file=- place=--sensitivity value="''" out=out/F57 -- "${OB[@]}" --out out/F57 --sensitivity 1e-6,,1e-8
-E id=F58 what="observability --sensitivity 1e-6,2" gap=G14 file=- place=--sensitivity value=2 out=out/F58 -- "${OB[@]}" --out out/F58 --sensitivity 1e-6,2
+E id=F58 what="observability --sensitivity 1e-6,2" file=- place=--sensitivity value=2 out=out/F58 -- "${OB[@]}" --out out/F58 --sensitivity 1e-6,2
 E id=F59 what="observability --scale foo" file=- place=--scale value=foo out=out/F59 -- "${OB[@]}" --out out/F59 --scale foo
-E id=F60 what="observability --gravity -9.81" gap=G14 file=- place=--gravity value="got -9.81" out=out/F60 -- "${OB[@]}" --out out/F60 --gravity -9.81
+E id=F60 what="observability --gravity -9.81" file=- place=--gravity value="got -9.81" out=out/F60 -- "${OB[@]}" --out out/F60 --gravity -9.81
 E id=F61 what="observability --jobs 300" file=- place=--jobs value="Value 300 not in range 1 to 256" out=out/F61 -- "${OB[@]}" --out out/F61 --jobs 300
 E id=F62 what="observability --data: a missing folder" file=no_such_folder place="not a folder" value=- out=out/F62 -- "$BIN/observability" --model $M --data no_such_folder --paper $P --out out/F62
 E id=F63 what="evaluate table --group-by colour" file=- place="unknown group field" value="'colour'" -- "$BIN/evaluate" table res/baseline --reference ref --group-by colour
 E id=F64 what="evaluate table without estimates" file=- place="estimates is required" value=- -- "$BIN/evaluate" table --reference ref
 E id=F65 what="evaluate table --reference: a missing folder" file=no_such_folder place="not a folder of reference files" value=- -- "$BIN/evaluate" table res/baseline --reference no_such_folder
-E id=F66 what="evaluate: unknown subcommand" gap=G14 file=- place=frobnicate value=- -- "$BIN/evaluate" frobnicate
+E id=F66 what="evaluate: unknown subcommand" file=- place=frobnicate value=- -- "$BIN/evaluate" frobnicate
 
 # --- 11. outputs: existing file or folder in the way, read-only folder, full disk ---------------
 EK=("$BIN/ekf-run" ref --model $M --tuning $T --paper $P --jobs 1 --quiet)
 OB=("$BIN/observability" --model $M --data ref --paper $P --stride-ms 200 --jobs 1)
 OL=("$BIN/fitmodel" openloop --model $M --vehicle $V --data ref --paper $P --jobs 1)
-E id=W01 what="mbsim generate --out is a file" rc=1 file=a_file place="cannot create directories" value="Not a directory" -- "${GEN[@]}" --out a_file
+E id=W01 what="mbsim generate --out is a file" rc=1 file=a_file place="cannot create the folder" value="Not a directory" -- "${GEN[@]}" --out a_file
 E id=W02 what="fitmodel fit -o under a file" rc=1 file=a_file/m.yaml place="cannot create folder a_file" value="Not a directory" -- "$BIN/fitmodel" fit --vehicle $V --out a_file/m.yaml --samples ''
-E id=W03 what="fitmodel fit --samples under a file (the model is written first)" gap=G11 rc=1 file=a_file/s.csv place="cannot create folder a_file" value="Not a directory" out=out/W03 -- "$BIN/fitmodel" fit --vehicle $V --out out/W03/m.yaml --samples a_file/s.csv
+E id=W03 what="fitmodel fit --samples under a file (the model is written first)" rc=1 file=a_file/s.csv place="cannot create folder a_file" value="Not a directory" out=out/W03 -- "$BIN/fitmodel" fit --vehicle $V --out out/W03/m.yaml --samples a_file/s.csv
 E id=W04 what="tuneq -o under a file" rc=1 file=a_file/t.yaml place="cannot create folder a_file" value="Not a directory" -- "$BIN/tuneq" --model $M --sensors $S --data ref --out a_file/t.yaml --calibration-every 1 --no-optimise
-E id=W05 what="ekf-run --out is a file" gap=G3 rc=1 file=a_file place="cannot create" value="Not a directory" -- "${EK[@]}" --out a_file
+E id=W05 what="ekf-run --out is a file" rc=1 file=a_file place="cannot create" value="Not a directory" -- "${EK[@]}" --out a_file
 E id=W06 what="observability --out is a file" rc=1 file=a_file place="cannot create directories" value="Not a directory" -- "${OB[@]}" --out a_file
-E id=W07 what="fitmodel openloop --out is a file" rc=1 file=a_file place="cannot create directories" value="Not a directory" -- "${OL[@]}" --out a_file
-E id=W08 what="evaluate report --out is a file" gap=G8 rc=1 file=a_file place="cannot create directories" value="Not a directory" -- "${EVR[@]}" --results res --out a_file
+E id=W07 what="fitmodel openloop --out is a file" rc=1 file=a_file place="cannot create the folder" value="Not a directory" -- "${OL[@]}" --out a_file
+E id=W08 what="evaluate report --out is a file" rc=1 file=a_file place="cannot create the folder" value="Not a directory" -- "${EVR[@]}" --results res --out a_file
 E id=W09 what="evaluate table --csv under a file" rc=1 file=a_file/x.csv place="cannot create folder a_file" value="Not a directory" -- "$BIN/evaluate" table res/baseline --reference ref --csv a_file/x.csv
 E id=W10 what="mbsim kinematics -o is a folder" rc=1 file=empty_folder place="it is a folder" value=- -- "$MBSIM" kinematics --vehicle $V -o empty_folder
 E id=W11 what="mbsim perturb --out-dir is a file" needs=perturb rc=1 file=a_file/vehicle_p1.yaml place="cannot create folder a_file" value="Not a directory" -- "$MBSIM" perturb --vehicle $V --seed 3 --out-dir a_file
 mkdir -p out/W12 && mkfifo out/W12/x.csv
-E id=W12 what="evaluate table --csv is a FIFO (replaced by a regular file)" gap=G17 rc=1 file=out/W12/x.csv place="not a regular file" value=- out=out/W12 -- "$BIN/evaluate" table res/baseline --reference ref --csv out/W12/x.csv
+E id=W12 what="evaluate table --csv is a FIFO (replaced by a regular file)" rc=1 file=out/W12/x.csv place="not a regular file" value=- out=out/W12 -- "$BIN/evaluate" table res/baseline --reference ref --csv out/W12/x.csv
 
 # Read-only output folder (chmod 555). As root chmod does not stop writes: then the tools run as
 # user nobody (setpriv), or the entries are skipped.
@@ -907,19 +907,19 @@ mkdir -p rc && cp -r cfg models ref res rc/
 for w in W20 W21 W22 W23 W24 W25 W26 W27 W28; do mkdir "rc/ro_$w"; done
 chmod -R a+rX rc && chmod 555 rc/ro_*
 RO=(rc=1 needs=nobody)
-E id=W20 "${RO[@]}" out=rc/ro_W20 what="mbsim generate into a read-only folder" gap=G10 file=rc/ro_W20/$ID place="cannot create the temporary file" value="Permission denied" prefix="mbsim: " \
+E id=W20 "${RO[@]}" out=rc/ro_W20 what="mbsim generate into a read-only folder" file=rc/ro_W20 place="cannot create files in it" value="Permission denied" prefix="mbsim: " \
   -- "${AS[@]}" "$MBSIM" generate --vehicle rc/$V --sensors rc/$S --scenarios rc/$SCN --out rc/ro_W20 --quiet --jobs 1
 E id=W21 "${RO[@]}" out=rc/ro_W21 what="fitmodel fit into a read-only folder" file=rc/ro_W21/m.yaml place="cannot create rc/ro_W21/m.yaml.tmp" value="Permission denied" prefix="fitmodel: " \
   -- "${AS[@]}" "$BIN/fitmodel" fit --vehicle rc/$V --out rc/ro_W21/m.yaml --samples ''
 E id=W22 "${RO[@]}" out=rc/ro_W22 what="tuneq into a read-only folder" file=rc/ro_W22/t.yaml place="cannot create rc/ro_W22/t.yaml.tmp" value="Permission denied" prefix="tuneq: " \
   -- "${AS[@]}" "$BIN/tuneq" --model rc/$M --sensors rc/$S --data rc/ref --out rc/ro_W22/t.yaml --calibration-every 1 --no-optimise
-E id=W23 "${RO[@]}" out=rc/ro_W23 what="ekf-run into a read-only folder" gap=G3 file=rc/ro_W23/imu place="cannot create folder" value="Permission denied" prefix="ekf-run: " \
+E id=W23 "${RO[@]}" out=rc/ro_W23 what="ekf-run into a read-only folder" file=rc/ro_W23/imu place="cannot create the folder" value="Permission denied" prefix="ekf-run: " \
   -- "${AS[@]}" "$BIN/ekf-run" rc/ref --model rc/$M --tuning rc/$T --paper rc/$P --out rc/ro_W23 --jobs 1 --quiet
-E id=W24 "${RO[@]}" out=rc/ro_W24 what="observability into a read-only folder" gap=G9 file=rc/ro_W24/ranks.md place="cannot write" value="Permission denied" prefix="observability: " \
+E id=W24 "${RO[@]}" out=rc/ro_W24 what="observability into a read-only folder" file=rc/ro_W24/ranks.md place="cannot write" value="Permission denied" prefix="observability: " \
   -- "${AS[@]}" "$BIN/observability" --model rc/$M --data rc/ref --paper rc/$P --stride-ms 200 --out rc/ro_W24
-E id=W25 "${RO[@]}" out=rc/ro_W25 what="fitmodel openloop into a read-only folder" file=rc/ro_W25/$ID place="cannot create the temporary file" value="Permission denied" prefix="fitmodel: " \
+E id=W25 "${RO[@]}" out=rc/ro_W25 what="fitmodel openloop into a read-only folder" file=rc/ro_W25 place="cannot create files in it" value="Permission denied" prefix="fitmodel: " \
   -- "${AS[@]}" "$BIN/fitmodel" openloop --model rc/$M --vehicle rc/$V --data rc/ref --paper rc/$P --out rc/ro_W25
-E id=W26 "${RO[@]}" out=rc/ro_W26 what="evaluate report into a read-only folder" gap=G8 file=rc/ro_W26/tables place="cannot create directories" value="Permission denied" prefix="evaluate: " \
+E id=W26 "${RO[@]}" out=rc/ro_W26 what="evaluate report into a read-only folder" file=rc/ro_W26 place="cannot create files in it" value="Permission denied" prefix="evaluate: " \
   -- "${AS[@]}" "$BIN/evaluate" report --results rc/res --reference rc/ref --paper rc/$P --out rc/ro_W26
 E id=W27 "${RO[@]}" out=rc/ro_W27 what="mbsim kinematics -o in a read-only folder" file=rc/ro_W27/k.csv place="cannot create rc/ro_W27/k.csv.tmp" value="Permission denied" prefix="mbsim: " \
   -- "${AS[@]}" "$MBSIM" kinematics --vehicle rc/$V -o rc/ro_W27/k.csv
@@ -928,19 +928,19 @@ E id=W28 "${RO[@]}" out=rc/ro_W28 what="mbsim perturb --out-dir read-only" needs
 
 # Full disk, simulated with `ulimit -f` (writes beyond the limit fail with EFBIG, SIGXFSZ ignored).
 mkdir -p out/W30 && cp $REF out/W30/
-E id=W30 what="full disk: mbsim generate --force over an existing file (64 KiB limit)" gap=G1 rc=1 limit=64 out=out/W30 file=out/W30/$ID place=- value="File too large" \
+E id=W30 what="full disk: mbsim generate --force over an existing file (64 KiB limit)" rc=1 limit=64 out=out/W30 file=out/W30/$ID place=- value="File too large" \
   -- "${GEN[@]}" --out out/W30 --force --jobs 1
 E id=W31 what="full disk: fitmodel fit (4 KiB limit)" rc=1 limit=4 out=out/W31 file=out/W31/m.yaml place="write failed" value="File too large" \
   -- "$BIN/fitmodel" fit --vehicle $V --out out/W31/m.yaml --samples ''
 E id=W32 what="full disk: tuneq (4 KiB limit)" rc=1 limit=4 out=out/W32 file=out/W32/t.yaml place="write failed" value="File too large" \
   -- "$BIN/tuneq" --model $M --sensors $S --data ref --out out/W32/t.yaml --calibration-every 1 --no-optimise --jobs 1
-E id=W33 what="full disk: ekf-run (64 KiB limit)" gap=G1,G3 rc=1 limit=64 out=out/W33 file=out/W33/imu place=- value="File too large" \
+E id=W33 what="full disk: ekf-run (64 KiB limit)" rc=1 limit=64 out=out/W33 file=out/W33/imu place=- value="File too large" \
   -- "${EK[@]}" --out out/W33
-E id=W34 what="full disk: observability (1 KiB limit)" gap=G9 rc=1 limit=1 out=out/W34 file=out/W34/ranks.md place="write failed" value="File too large" \
+E id=W34 what="full disk: observability (1 KiB limit)" rc=1 limit=1 out=out/W34 file=out/W34/ranks.md place="flush failed" value="File too large" \
   -- "${OB[@]}" --out out/W34
-E id=W35 what="full disk: fitmodel openloop (1 KiB limit)" gap=G1,G2 rc=1 limit=1 out=out/W35 file=out/W35/$ID place="cannot flush" value="File too large" \
+E id=W35 what="full disk: fitmodel openloop (1 KiB limit)" rc=1 limit=1 out=out/W35 file=out/W35/$ID place="cannot flush" value="File too large" \
   -- "${OL[@]}" --out out/W35
-E id=W36 what="full disk: evaluate report (1 KiB limit)" gap=G8 rc=1 limit=1 out=out/W36 file=out/W36/tables place="flush failed" value="File too large" \
+E id=W36 what="full disk: evaluate report (1 KiB limit)" rc=1 limit=1 out=out/W36 file=out/W36/tables place="flush failed" value="File too large" \
   -- "${EVR[@]}" --results res --out out/W36
 E id=W37 what="full disk: evaluate table --csv (1 KiB limit)" rc=1 limit=1 out=out/W37 file=out/W37/x.csv place="flush failed" value="File too large" \
   -- "$BIN/evaluate" table res/baseline --reference ref --csv out/W37/x.csv
@@ -961,40 +961,40 @@ sw() {
   SW=(--results "$A/out/$1" --data "$data" --models "$models" --bin "$BIN")
 }
 sw X01
-E id=X01 what="sweep_noise.sh --jobs 0" gap=G18 file=- place=--jobs value="got '0'" out=out/X01 -- "$SCRIPTS/sweep_noise.sh" --jobs 0 "${SW[@]}"
+E id=X01 what="sweep_noise.sh --jobs 0" file=- place=--jobs value="got '0'" out=out/X01 -- "$SCRIPTS/sweep_noise.sh" --jobs 0 "${SW[@]}"
 sw X02 --data "$A/no_such_folder"
-E id=X02 what="sweep_noise.sh --data missing" gap=G18 file="$A/no_such_folder" place=missing value=- out=out/X02 -- "$SCRIPTS/sweep_noise.sh" "${SW[@]}"
+E id=X02 what="sweep_noise.sh --data missing" file="$A/no_such_folder" place=missing value=- out=out/X02 -- "$SCRIPTS/sweep_noise.sh" "${SW[@]}"
 sw X03
-E id=X03 what="sweep_tuning.sh --estimator foo" gap=G18 file=- place=--estimator value="got 'foo'" out=out/X03 -- "$SCRIPTS/sweep_tuning.sh" --estimator foo "${SW[@]}"
+E id=X03 what="sweep_tuning.sh --estimator foo" file=- place=--estimator value="got 'foo'" out=out/X03 -- "$SCRIPTS/sweep_tuning.sh" --estimator foo "${SW[@]}"
 sw X04 --models "$A/empty_folder"
-E id=X04 what="sweep_tuning.sh --models: a folder without the model and tuning" gap=G18 file="$A/empty_folder/reduced.yaml" place=missing value=- out=out/X04 -- "$SCRIPTS/sweep_tuning.sh" "${SW[@]}"
+E id=X04 what="sweep_tuning.sh --models: a folder without the model and tuning" file="$A/empty_folder/reduced.yaml" place=missing value=- out=out/X04 -- "$SCRIPTS/sweep_tuning.sh" "${SW[@]}"
 sw X05
-E id=X05 what="sweep_perturbation.sh --sets 0" gap=G18 file=- place=--sets value="got '0'" out=out/X05 -- "$SCRIPTS/sweep_perturbation.sh" --sets 0 "${SW[@]}"
+E id=X05 what="sweep_perturbation.sh --sets 0" file=- place=--sets value="got '0'" out=out/X05 -- "$SCRIPTS/sweep_perturbation.sh" --sets 0 "${SW[@]}"
 sw X06
-E id=X06 what="sweep_perturbation.sh --vehicle missing" gap=G18 file="$A/in/no_such_vehicle.yaml" place=missing value=- out=out/X06 -- "$SCRIPTS/sweep_perturbation.sh" "${SW[@]}" --vehicle "$A/in/no_such_vehicle.yaml"
+E id=X06 what="sweep_perturbation.sh --vehicle missing" file="$A/in/no_such_vehicle.yaml" place=missing value=- out=out/X06 -- "$SCRIPTS/sweep_perturbation.sh" "${SW[@]}" --vehicle "$A/in/no_such_vehicle.yaml"
 sw X07
-E id=X07 what="sweep_perturbation.sh --vehicle with a zero mass" needs=perturb gap=G18 prefix="mbsim: " file="$A/in/v_zero_mass.yaml:" place="chassis.mass_kg: must be > 0" value="got 0" out=out/X07 \
+E id=X07 what="sweep_perturbation.sh --vehicle with a zero mass" needs=perturb prefix="mbsim: " file="$A/in/v_zero_mass.yaml:" place="chassis.mass_kg: must be > 0" value="got 0" out=out/X07 \
   -- "$SCRIPTS/sweep_perturbation.sh" "${SW[@]}" --vehicle "$A/in/v_zero_mass.yaml" --sets 1
-E id=X08 what="reproduce.sh --jobs 0" gap=G18 file=- place=--jobs value="got '0'" -- "$SCRIPTS/reproduce.sh" --jobs 0
-E id=X09 what="reproduce.sh unknown argument" gap=G18 file=- place=--bogus value=- -- "$SCRIPTS/reproduce.sh" --bogus
-E id=X10 what="test.sh --jobs 0" gap=G18 file=- place=--jobs value="got '0'" -- "$SCRIPTS/test.sh" --jobs 0 --dry-run
+E id=X08 what="reproduce.sh --jobs 0" file=- place=--jobs value="got '0'" -- "$SCRIPTS/reproduce.sh" --jobs 0
+E id=X09 what="reproduce.sh unknown argument" file=- place=--bogus value=- -- "$SCRIPTS/reproduce.sh" --bogus
+E id=X10 what="test.sh --jobs 0" file=- place=--jobs value="got '0'" -- "$SCRIPTS/test.sh" --jobs 0 --dry-run
 E id=X11 what="install_deps.sh unknown argument" prefix="install_deps: " file=- place=--bogus value=- -- "$SCRIPTS/install_deps.sh" --bogus
-E id=X12 what="fuzz.sh --seconds 0" gap=G18 file=- place=--seconds value=0 -- "$SCRIPTS/fuzz.sh" --seconds 0 --no-build
+E id=X12 what="fuzz.sh --seconds 0" file=- place=--seconds value=0 -- "$SCRIPTS/fuzz.sh" --seconds 0 --no-build
 E id=X13 what="fuzz.sh --targets foo" file=- place="unknown target" value="'foo'" -- "$SCRIPTS/fuzz.sh" --targets foo --no-build
-E id=X14 what="fuzz.sh unknown argument" gap=G18 file=- place=--bogus value=- -- "$SCRIPTS/fuzz.sh" --bogus
-E id=X15 what="fuzz.sh --jobs without a value" gap=G18 file=- place=--jobs value=- -- "$SCRIPTS/fuzz.sh" --no-build --jobs
-E id=X16 what="bench_mbsim.sh with BUILD_DIR missing" gap=G18 prefix="bench_mbsim: " file="$A/no_such_folder" place=BUILD_DIR value=- -- env BUILD_DIR="$A/no_such_folder" "$SCRIPTS/bench_mbsim.sh"
+E id=X14 what="fuzz.sh unknown argument" file=- place=--bogus value=- -- "$SCRIPTS/fuzz.sh" --bogus
+E id=X15 what="fuzz.sh --jobs without a value" file=- place=--jobs value=- -- "$SCRIPTS/fuzz.sh" --no-build --jobs
+E id=X16 what="bench_mbsim.sh with BUILD_DIR missing" prefix="bench_mbsim: " file="$A/no_such_folder" place=BUILD_DIR value=- -- env BUILD_DIR="$A/no_such_folder" "$SCRIPTS/bench_mbsim.sh"
 PLOTS=(needs=plots out=out/plots)
-E id=X17 "${PLOTS[@]}" what="plot_run.py: truncated reference" gap=G19 prefix="plot_run: " file=h/r_truncated/$ID.h5 place="cannot read as HDF5" value="eof = 300000" \
+E id=X17 "${PLOTS[@]}" what="plot_run.py: truncated reference" prefix="plot_run: " file=h/r_truncated/$ID.h5 place="cannot read as HDF5" value="eof = 300000" \
   -- "$PY" "$SCRIPTS/plot_run.py" h/r_truncated/$ID.h5 -o out/plots/x.png
 E id=X18 "${PLOTS[@]}" what="plot_estimates.py: foreign estimate (a reference)" prefix="plot_estimates: " file=h/e_foreign/$ID.h5 place=format value='"ridesense-reference"' \
   -- "$PY" "$SCRIPTS/plot_estimates.py" $REF h/e_foreign/$ID.h5 -o out/plots/x.png
-E id=X19 "${PLOTS[@]}" what="plot_openloop.py: truncated open-loop file" gap=G19 prefix="plot_openloop: " file=h/o_truncated/$ID.h5 place="cannot read as HDF5" value="eof = 20000" \
+E id=X19 "${PLOTS[@]}" what="plot_openloop.py: truncated open-loop file" prefix="plot_openloop: " file=h/o_truncated/$ID.h5 place="cannot read as HDF5" value="eof = 20000" \
   -- "$PY" "$SCRIPTS/plot_openloop.py" $REF h/o_truncated/$ID.h5 -o out/plots/x.png
 printf 'a,b\n1,2\n' >in/samples_bad.csv
-E id=X20 "${PLOTS[@]}" what="plot_fit.py: CSV without the expected header" gap=G19 prefix="plot_fit: " file=in/samples_bad.csv place="header lacks" value="header: a,b" \
+E id=X20 "${PLOTS[@]}" what="plot_fit.py: CSV without the expected header" prefix="plot_fit: " file=in/samples_bad.csv place="header lacks" value="header: a,b" \
   -- "$PY" "$SCRIPTS/plot_fit.py" in/samples_bad.csv -o out/plots
-E id=X21 needs=h5py out=out/fake what="make_fake_reference.py --duration -1" gap=G19 prefix="make_fake_reference" file=- place=--duration value=-1 \
+E id=X21 needs=h5py out=out/fake what="make_fake_reference.py --duration -1" prefix="make_fake_reference" file=- place=--duration value=-1 \
   -- "$PY" "$SCRIPTS/make_fake_reference.py" out/fake/f.h5 --duration -1
 
 check_all

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # cli_plot: scripts/plot_run.py reads a file `mbsim generate` really wrote (writer and reader
-# checked against each other) and rejects an incomplete one with one line and exit 1.
+# checked against each other) and rejects an incomplete one with one line and exit 2 (bad input).
 # Needs /usr/bin/python3 with h5py, matplotlib and numpy; exits 77 (ctest: skipped) without them.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh" "$@"
@@ -46,7 +46,7 @@ cp "$OUT/$ID.h5" "$BAD"
 with h5py.File(sys.argv[1], "r+") as f:
     f.attrs["status"] = "writing"' "$BAD"
 run_capture "$TMP/plot_bad" "$PY" "$PLOT" "$BAD" -o "$TMP/bad.png"
-expect_rc 1 "$RC" "plot_run.py on a file with status 'writing'" "$TMP/plot_bad"
+expect_rc 2 "$RC" "plot_run.py on a file with status 'writing'" "$TMP/plot_bad"
 lines=$(awk 'END { print NR }' "$TMP/plot_bad/stderr")
 [[ $lines == 1 ]] || fail "plot_run.py on an incomplete file: expected one line on stderr, got $lines:"$'\n'"$(cat "$TMP/plot_bad/stderr")"
 msg=$(cat "$TMP/plot_bad/stderr")

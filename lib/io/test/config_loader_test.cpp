@@ -490,6 +490,20 @@ TEST(ScenarioErrors, DuplicateIds) {
       << with_matrix.what();
 }
 
+TEST(ScenarioErrors, AYaml11BooleanIsNotTakenAsAnId) {
+  // yaml-cpp reads a plain `on` as the string "on", PyYAML as true (G12): refused unquoted.
+  const ConfigError error =
+      scenario_error("runs:\n  - {shape: flat, speed_mps: 5.0, id: on}\n");
+  expect_error(error, kScenariosFile, 4, "runs[0].id", "on");
+  EXPECT_NE(std::string(error.what()).find("ambiguous scalar"), std::string::npos) << error.what();
+  EXPECT_NE(std::string(error.what()).find("a quoted string, e.g. \"on\""), std::string::npos)
+      << error.what();
+  const LoadedScenarios quoted = load_scenarios_from_string(
+      kScenarioHeader + "runs:\n  - {shape: flat, speed_mps: 5.0, id: \"on\"}\n", kScenariosFile);
+  ASSERT_EQ(quoted.runs.size(), 1u);
+  EXPECT_EQ(quoted.runs[0].id, "on");
+}
+
 TEST(ScenarioErrors, RunValues) {
   expect_error(scenario_error("runs:\n  - {shape: bump, speed_mps: 0, height_m: 0.1, length_m: 1, "
                               "side: both}\n"),

@@ -88,7 +88,7 @@ void expect_config_error_promptly(const std::function<void()>& load, const std::
 // and reports a document that starts where the previous one started as a syntax error.
 
 TEST(FuzzRegression, StrayCommaIsASyntaxErrorNotAHang) {
-  for (const std::string text : {std::string(","), std::string("- a\n,"),
+  for (const std::string& text : {std::string(","), std::string("- a\n,"),
                                  std::string("a: 1\n...\n,\n"), std::string("format: x\n,\n"),
                                  std::string(",\nformat: ridesense-vehicle\nversion: 1\n")}) {
     expect_config_error_promptly([&] { (void)parse_yaml(text, "fuzz.yaml"); },
@@ -137,7 +137,7 @@ TEST(FuzzRegression, StrayCommaErrorSaysWhere) {
 // Fix: at most 64 levels and 50000 nodes, counting each use of an alias (reported as errors).
 
 TEST(FuzzRegression, PaperTablesAliasCycleIsAnErrorNotAStackOverflow) {
-  for (const std::string text : {std::string("a: &x [*x]\n"), std::string("a: &x {b: *x}\n"),
+  for (const std::string& text : {std::string("a: &x [*x]\n"), std::string("a: &x {b: *x}\n"),
                                  std::string("t:\n  a: &x\n    - 1\n    - *x\n")}) {
     expect_config_error_promptly([&] { (void)PaperTables::load_from_string(text, "p.yaml"); },
                                  "PaperTables::load_from_string(\"" + one_line(text) + "\")");
@@ -167,8 +167,9 @@ TEST(FuzzRegression, PaperTablesBillionLaughsIsAnErrorNotAHang) {
     EXPECT_EQ(e.problem(), "too many entries") << e.what();
   }
   // Aliases themselves are fine: a small expansion loads, each use a copy.
-  const PaperTables ok = PaperTables::load_from_string("a: &x [1, 2, 3]\nb: *x\n", "p.yaml");
-  EXPECT_EQ(ok.triple("b"), (std::array<double, 3>{1, 2, 3}));
+  const PaperTables ok =
+      PaperTables::load_from_string("table_a: &x [1, 2, 3]\ntable_b: *x\n", "p.yaml");
+  EXPECT_EQ(ok.triple("table_b"), (std::array<double, 3>{1, 2, 3}));
 }
 
 // ---------------------------------------------------------------------------------------------

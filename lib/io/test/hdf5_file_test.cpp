@@ -461,6 +461,33 @@ TEST_F(Hdf5FileTest, ShapeMismatchNamesExpectedAndFound) {
   EXPECT_NE(text.find("expected float64"), std::string::npos) << text;
 }
 
+TEST_F(Hdf5FileTest, NonFiniteSampleIsNamedByTheShapeCheckedRead) {
+  // A damaged or foreign file must not feed NaN into an RMSE (docs/bad_inputs.md, G7).
+  const std::string file = path("run.h5");
+  Table t = sample_table(20);
+  t.data[10 * 3 + 2] = std::numeric_limits<double>::quiet_NaN();
+  t.data[12 * 3 + 1] = std::numeric_limits<double>::infinity();
+  {
+    Hdf5Writer out(file);
+    out.set_format(kFormat, kVersion);
+    out.write_table("/truth/z", t);
+    out.commit();
+  }
+  const Hdf5Reader in(file);
+  EXPECT_TRUE(std::isnan(in.read_table("/truth/z").at(10, 2)));  // the raw read keeps the value
+  const std::string message = error_of([&] { in.read_table("/truth/z", 3, 0); });
+  EXPECT_EQ(message, file + ": /truth/z: sample [10, 2] (phi) is nan, expected a finite number");
+  t.data[10 * 3 + 2] = 0.0;
+  {
+    Hdf5Writer out(file);
+    out.set_format(kFormat, kVersion);
+    out.write_table("/truth/z", t);
+    out.commit();
+  }
+  EXPECT_EQ(error_of([&] { Hdf5Reader(file).read_table("/truth/z", 3, 20); }),
+            file + ": /truth/z: sample [12, 1] (z_CG) is inf, expected a finite number");
+}
+
 TEST_F(Hdf5FileTest, MissingDatasetIsNamed) {
   const std::string file = path("run.h5");
   write_valid_file(file);

@@ -178,16 +178,31 @@ TEST(PaperTablesLoad, KeyWithADotCannotBeAddressed) {
 
 TEST(PaperTablesLoad, SmallDocument) {
   const PaperTables tables = PaperTables::load_from_string(
-      "t:\n  a: [1.5, -2e-3, 3]\n  b: [.nan, 1, 2]\n  c: ~\n  d: [[1, 2], [3, 4]]\n", "small.yaml");
-  EXPECT_EQ(*tables.triple("t.a"), (std::array<double, 3>{1.5, -2e-3, 3}));
+      "table_t:\n  a: [1.5, -2e-3, 3]\n  b: [.nan, 1, 2]\n  c: ~\n  d: [[1, 2], [3, 4]]\n", "small.yaml");
+  EXPECT_EQ(*tables.triple("table_t.a"), (std::array<double, 3>{1.5, -2e-3, 3}));
   // NaN is not a number the paper publishes: rejected with the item's path.
-  EXPECT_EQ(error_of([&] { tables.triple("t.b"); }).key_path(), "t.b[0]");
+  EXPECT_EQ(error_of([&] { tables.triple("table_t.b"); }).key_path(), "table_t.b[0]");
   // A null value is present but holds nothing.
-  EXPECT_TRUE(tables.has("t.c"));
-  EXPECT_EQ(error_of([&] { tables.text("t.c"); }).got(), "null");
-  EXPECT_EQ(*tables.numbers("t.d[1]"), (std::vector<double>{3, 4}));
-  EXPECT_EQ(*tables.keys(""), (std::vector<std::string>{"t"}));
-  EXPECT_EQ(*tables.keys("t"), (std::vector<std::string>{"a", "b", "c", "d"}));
+  EXPECT_TRUE(tables.has("table_t.c"));
+  EXPECT_EQ(error_of([&] { tables.text("table_t.c"); }).got(), "null");
+  EXPECT_EQ(*tables.numbers("table_t.d[1]"), (std::vector<double>{3, 4}));
+  EXPECT_EQ(*tables.keys(""), (std::vector<std::string>{"table_t"}));
+  EXPECT_EQ(*tables.keys("table_t"), (std::vector<std::string>{"a", "b", "c", "d"}));
+}
+
+TEST(PaperTablesLoad, AnotherRidesenseFileIsRefused) {
+  // A vehicle file given as --paper used to print every paper column as "-" (G6).
+  const ConfigError other = error_of([] {
+    PaperTables::load_from_string("format: ridesense-vehicle\nversion: 1\ntable6: {}\n", "v.yaml");
+  });
+  EXPECT_EQ(other.problem(), "not the paper's tables");
+  EXPECT_EQ(other.key_path(), "format");
+  EXPECT_EQ(other.line(), 1);
+  EXPECT_EQ(other.got(), "ridesense-vehicle");
+  const ConfigError no_table =
+      error_of([] { PaperTables::load_from_string("name: x\nmass: 3\n", "n.yaml"); });
+  EXPECT_EQ(no_table.problem(), "not the paper's tables");
+  EXPECT_EQ(no_table.got(), "no key starting with \"table\"");
 }
 
 }  // namespace

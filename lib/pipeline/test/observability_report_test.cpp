@@ -245,21 +245,41 @@ TEST_F(ObservabilityReportTest, DatasetRunAggregatesByPhaseAndWritesTheTables) {
   EXPECT_FALSE(fs::exists(out / "ranks.json.tmp"));
 }
 
+TEST_F(ObservabilityReportTest, AFailedWriteNamesTheFileAndLeavesNoTemporary) {
+  const fs::path out = *data_dir_ / "out_in_the_way";
+  fs::create_directories(out / "ranks.md");  // a folder where the table goes
+  const io::PaperTables paper = io::PaperTables::load(kSource + "/configs/paper_tables.yaml");
+  try {
+    write_observability_report(ObservabilityReport{}, paper, out.string());
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "cannot write the observability report " + (out / "ranks.md").string() + ": it is a folder");
+  }
+  EXPECT_FALSE(fs::exists(out / "ranks.md.tmp"));
+  EXPECT_FALSE(fs::exists(out / "ranks.csv"));
+}
+
 TEST_F(ObservabilityReportTest, BadOptionsAndFoldersAreRejectedBeforeAnyWork) {
   ObservabilityOptions options;
   options.data_dir = data_dir_->string();
   EXPECT_EQ(options.validate(), "");
   options.stride = 0.0;
+  EXPECT_EQ(options.validate(), "--stride-ms: must be a finite number > 0 (got 0)");
   EXPECT_THROW(run_observability_analysis(*model_, options), std::invalid_argument);
   options.stride = 0.05;
   options.tolerance = 1.5;
+  EXPECT_EQ(options.validate(), "--tolerance: must be a number in (0, 1) (got 1.5)");
   EXPECT_THROW(run_observability_analysis(*model_, options), std::invalid_argument);
   options.tolerance = 1e-7;
-  options.sensitivity = {1e-6, -1.0};
-  EXPECT_NE(options.validate().find("sensitivity"), std::string::npos);
+  options.sensitivity = {1e-6, 2.0};
+  EXPECT_EQ(options.validate(), "--sensitivity: every tolerance must be in (0, 1) (got 2)");
   options.sensitivity = {1e-6};
+  options.gravity = -9.81;
+  EXPECT_EQ(options.validate(), "--gravity: must be a finite number > 0 (got -9.81)");
+  options.gravity = 9.81;
   options.jobs = 0;
-  EXPECT_NE(options.validate().find("--jobs"), std::string::npos);
+  EXPECT_EQ(options.validate(), "--jobs: must be >= 1 (got 0)");
   options.jobs = 1;
   options.data_dir = (*data_dir_ / "missing").string();
   EXPECT_THROW(run_observability_analysis(*model_, options), std::invalid_argument);

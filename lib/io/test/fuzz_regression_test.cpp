@@ -32,14 +32,30 @@
 namespace ridesense::io {
 namespace {
 
-/// Runs `body` in a child process limited to `seconds` and 1 GiB of memory. The child exits 0
-/// if `body` returns normally, 1 if it threw something. Returns a description of what happened
-/// ("ok", "threw", "killed after N s", "signal N").
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
+/// Runs `body` in a child process limited to `seconds` and 1 GiB of address space (not under
+/// AddressSanitizer, whose shadow memory needs terabytes of address space: there the time
+/// limit and ASan's own allocation limits bound it). The child exits 0 if `body` returns
+/// normally, 1 if it threw something. Returns a description of what happened ("ok", "threw",
+/// "killed after N s", "signal N").
 std::string run_bounded(const std::function<void()>& body, int seconds = 20) {
   const pid_t child = ::fork();
   if (child == 0) {
-    const rlimit memory{1ull << 30, 1ull << 30};
-    (void)::setrlimit(RLIMIT_AS, &memory);
+    if (!kAddressSanitizer) {
+      const rlimit memory{1ull << 30, 1ull << 30};
+      (void)::setrlimit(RLIMIT_AS, &memory);
+    }
     try {
       body();
     } catch (...) {

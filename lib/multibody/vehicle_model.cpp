@@ -75,7 +75,14 @@ VehicleModel::VehicleModel(vehicle::VehicleParameters parameters)
   }
 }
 
-VehicleData::VehicleData(const VehicleModel& model) { reset(model); }
+VehicleData::VehicleData(const VehicleModel& model) {
+  // Eigen 3.4's LDLT leaves its status uninitialised until compute(): copying a VehicleData
+  // before its first dynamics evaluation read it (UndefinedBehaviorSanitizer: "load of value
+  // ..., which is not a valid value for type 'ComputationInfo'", mbsim kinematics). Factor the
+  // identity once so that every VehicleData is fully initialised.
+  mass_factor.compute(GenMat::Identity());
+  reset(model);
+}
 
 void VehicleData::reset(const VehicleModel& model) {
   const GenVec z = GenVec::Zero();  // warm starts are stored relative to the chassis CG

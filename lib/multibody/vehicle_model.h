@@ -106,7 +106,7 @@ struct VehicleData {
   double kinetic_energy = 0;    ///< [J]
   double potential_energy = 0;  ///< gravity + springs + tyres [J], gravity zero at z = 0
   double constraint_residual = 0;  ///< max |Phi| over the corners [m]
-  Eigen::LDLT<GenMat> mass_factor;
+  Eigen::LDLT<GenMat> mass_factor;  ///< of mass_matrix after a dynamics evaluation (of I before)
   // Per-corner factorisation of Phi_x, reused by the chord iterations of the next position
   // problem, and scratch Jacobians.
   std::array<CornerLu, vehicle::kNumCorners> lu;

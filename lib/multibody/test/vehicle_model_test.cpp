@@ -37,6 +37,15 @@ class VehicleModelTest : public ::testing::Test {
   StaticEquilibrium equilibrium_;
 };
 
+TEST_F(VehicleModelTest, AFreshWorkspaceIsFullyInitialisedAndCopyable) {
+  // Copying a VehicleData before its first dynamics evaluation (mbsim kinematics does) read the
+  // LDLT's uninitialised status: undefined behaviour, found by the sanitized suite.
+  const VehicleData fresh(model_);
+  const VehicleData copy(fresh);  // NOLINT(performance-unnecessary-copy-initialization)
+  EXPECT_EQ(copy.mass_factor.info(), Eigen::Success);
+  EXPECT_EQ(copy.mass_factor.solve(GenVec::Ones()), GenVec::Ones());
+}
+
 TEST_F(VehicleModelTest, StaticEquilibriumIsSolvedAndAtRest) {
   ASSERT_TRUE(equilibrium_.converged);
   EXPECT_LT(equilibrium_.force_residual, kForceTol);

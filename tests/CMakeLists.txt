@@ -25,11 +25,19 @@ set(ridesense_cli_tests
   evaluate
 )
 
+# The sanitized binaries run several times slower: cli_determinism and cli_ekf_interrupt took
+# over 120 s under ASan on the 2-core machine while another build ran.
+if(RIDESENSE_SANITIZE)
+  set(ridesense_cli_timeout 600)
+else()
+  set(ridesense_cli_timeout 120)
+endif()
+
 foreach(name ${ridesense_cli_tests})
   add_test(NAME cli_${name}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${name}.sh $<TARGET_FILE:mbsim> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_${name} PROPERTIES
-    TIMEOUT 120
+    TIMEOUT ${ridesense_cli_timeout}
     SKIP_RETURN_CODE 77
     LABELS cli)
 endforeach()

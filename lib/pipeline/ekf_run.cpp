@@ -97,8 +97,14 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
   }
   // Bad inputs and an unwritable output folder are found before any filtering (G3). A file
   // whose fingerprint cannot be read is read in full, which throws the precise reason.
-  for (const std::string& path : options.inputs)
-    if (!io::existing_reference_fingerprint(path)) (void)io::read_reference_file(path);
+  // The fingerprints are kept: each run records its reference's in the estimate file.
+  std::vector<std::string> fingerprints;
+  fingerprints.reserve(options.inputs.size());
+  for (const std::string& path : options.inputs) {
+    std::optional<std::string> fingerprint = io::existing_reference_fingerprint(path);
+    if (!fingerprint) (void)io::read_reference_file(path);
+    fingerprints.push_back(fingerprint.value_or(""));
+  }
   if (options.write_files)
     for (const auto* e : estimators)
       io::ensure_writable_folder((fs::path(options.output_dir) / e->name).string(), "--out");
@@ -118,7 +124,7 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
       try {
         const io::ReferenceFile ref = io::read_reference_file(path);
         const estimation::TruthRun truth = truth_states(ref);
-        const std::string fingerprint = io::existing_reference_fingerprint(path).value_or("");
+        const std::string& fingerprint = fingerprints[f];
         for (std::size_t e = 0; e < estimators.size(); ++e) {
           EstimatorRun& run = summary.runs[f * estimators.size() + e];
           run.id = ref.scenario_id;

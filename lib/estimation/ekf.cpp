@@ -28,6 +28,7 @@ FilterVariant filter_variant(const std::string& name) {
     v.strut_kinematics = reduced::StrutKinematics::kConstraintGradient;
     v.zr_gate = 0.02;
     v.hold_airborne_road = true;
+    v.gradient_extent = 2.5;
     return v;
   }
   throw std::invalid_argument("unknown estimator variant '" + name + "' (expected paper or ridesense)");
@@ -42,7 +43,8 @@ std::string filter_variant_name(const FilterVariant& variant) {
   for (const std::string& name : filter_variant_names()) {
     const FilterVariant v = filter_variant(name);
     if (v.strut_kinematics == variant.strut_kinematics && v.zr_gate == variant.zr_gate &&
-        v.hold_airborne_road == variant.hold_airborne_road)
+        v.hold_airborne_road == variant.hold_airborne_road &&
+        v.gradient_extent == variant.gradient_extent)
       return name;
   }
   return {};
@@ -70,7 +72,7 @@ StateVec propagate_with(const reduced::ReducedModel& model, const StateVec& x, d
   next.segment<7>(StateIndex::kZ) += dt * x.segment<7>(StateIndex::kZDot);
   next.segment<4>(StateIndex::kDl) += dt * x.segment<4>(StateIndex::kDlDot);
   next.segment<4>(StateIndex::kZr) += dt * x.segment<4>(StateIndex::kZrDot);
-  model.strut_rates(next, &rates, jacobians, variant.strut_kinematics);           // eq. 55
+  model.strut_rates(next, &rates, jacobians, variant.strut_kinematics, variant.gradient_extent);  // eq. 55
   next.segment<4>(StateIndex::kDlDot) = rates.dl_dot;
   next.segment<4>(StateIndex::kZrDot) = next.segment<4>(StateIndex::kZDot + StateIndex::kWheel);  // eq. 57
   std::array<bool, 4> held{};

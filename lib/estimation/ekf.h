@@ -13,7 +13,8 @@
 //
 // Two named variants (FilterVariant, docs/estimator.md): "paper", the equations above as
 // published, and "ridesense" (the default), which departs from them in three places: f_c is the
-// time derivative of the constraint f* (eq. 61) instead of eqs. 43-47, the contact-height dummies
+// time derivative of the constraint f* (eq. 61) instead of eqs. 43-47 (with f*'s gradient frozen
+// far outside the box it was fitted over), the contact-height dummies
 // are down-weighted while they disagree with the estimate by more than a flat road allows, and the
 // road under an airborne tyre is held instead of following the wheel (eq. 57).
 #pragma once
@@ -110,15 +111,20 @@ struct FilterVariant {
   /// of eq. 57 (the road does not follow an airborne wheel); the zr_dot_i row of A is zero, so its
   /// variance is Q's alone and the road's stays bounded while the tyre cannot see it.
   bool hold_airborne_road = false;
+  /// With kConstraintGradient: the gradient of f* is frozen beyond gradient_extent times the box
+  /// f* was fitted over (ReducedModel::strut_rates), so a state far outside the fit follows a
+  /// linear continuation of f*, not the quadratic's; 0 = never frozen.
+  double gradient_extent = 0.0;
 
   bool is_paper() const {
     return strut_kinematics == reduced::StrutKinematics::kMotionRatio && zr_gate == 0.0 &&
-           !hold_airborne_road;
+           !hold_airborne_road && gradient_extent == 0.0;
   }
 };
 
 /// The named variants: "paper" (eqs. 48-62 as published) and "ridesense" (constraint-gradient
-/// f_c, zr_gate 0.02 m, airborne road held). Throws std::invalid_argument for another name.
+/// f_c with its gradient frozen beyond 2.5 x the fit box, zr_gate 0.02 m, airborne road held).
+/// Throws std::invalid_argument for another name.
 FilterVariant filter_variant(const std::string& name);
 /// The names filter_variant() takes, in the order above.
 const std::vector<std::string>& filter_variant_names();

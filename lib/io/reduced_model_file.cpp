@@ -398,6 +398,8 @@ ReducedModelFile read_reduced_model_from_string(const std::string& text,
   ReducedModelFile file;
   file.provenance = read_provenance(doc);
   ReducedModelParameters& p = file.parameters;
+  p.constraint_domain = {file.provenance.constraint_heave, file.provenance.constraint_roll,
+                         file.provenance.constraint_pitch, file.provenance.constraint_wheel};
   p.gravity_force = read_vec7(doc, "gravity_force");
   p.z_static = read_vec7(doc, "z_static");
   std::array<int, 7> row_lines{};

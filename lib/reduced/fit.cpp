@@ -113,6 +113,8 @@ FitResult fit_reduced_model(const multibody::VehicleModel& model, const FitOptio
     throw std::invalid_argument(reason);
   FitResult result;
   ReducedModelParameters& p = result.parameters;
+  p.constraint_domain = {options.constraint_heave, options.constraint_roll, options.constraint_pitch,
+                         options.constraint_wheel};
   multibody::VehicleData data(model);
   const multibody::StaticEquilibrium eq = multibody::solve_static_equilibrium(model, data);
   if (!eq.converged) throw std::runtime_error("no static equilibrium of the vehicle");

@@ -1,6 +1,7 @@
 #include "reduced/reduced_model.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace ridesense::reduced {
 namespace {
@@ -92,7 +93,7 @@ void ReducedModel::accelerations(const StateVec& x, ModelDerivatives* out, bool 
 }
 
 void ReducedModel::strut_rates(const StateVec& x, ModelDerivatives* out, bool jacobians,
-                               StrutKinematics kinematics) const {
+                               StrutKinematics kinematics, double gradient_extent) const {
   const RideState s{x};
   if (jacobians) out->dl_dot_jacobian.setZero();
   for (int i = 0; i < 4; ++i) {
@@ -103,7 +104,17 @@ void ReducedModel::strut_rates(const StateVec& x, ModelDerivatives* out, bool ja
     if (kinematics == StrutKinematics::kConstraintGradient) {
       // dl_dot = g . v_dot, g = grad f*(v), v = (z_CG, phi, theta, z_i) - static; d/dv = F v_dot.
       const Vec7 z = s.z();
-      const auto v = constraint_variables(p_, i, z);
+      auto v = constraint_variables(p_, i, z);
+      std::array<bool, 4> frozen{};  // v[a] clamped: g no longer depends on it
+      if (gradient_extent > 0.0) {
+        for (int a = 0; a < 4; ++a) {
+          const double bound = gradient_extent * p_.constraint_domain[a];
+          if (bound > 0.0 && std::abs(v[a]) > bound) {
+            v[a] = std::copysign(bound, v[a]);
+            frozen[a] = true;
+          }
+        }
+      }
       const auto g = c.constraint.gradient(v);
       const int idx[4] = {S::kZcg, S::kRoll, S::kPitch, w};
       double rate = 0.0;
@@ -116,7 +127,8 @@ void ReducedModel::strut_rates(const StateVec& x, ModelDerivatives* out, bool ja
       for (int a = 0; a < 4; ++a) {
         row(S::kZDot + idx[a]) = g[a];
         double h = 0.0;
-        for (int b = 0; b < 4; ++b) h += f[a * 4 + b] * s.z_dot()[idx[b]];
+        if (!frozen[a])
+          for (int b = 0; b < 4; ++b) h += f[a * 4 + b] * s.z_dot()[idx[b]];
         row(S::kZ + idx[a]) = h;
       }
       continue;

@@ -54,6 +54,10 @@ struct ReducedModelParameters {
   Mat7 inverse_mass_static = Mat7::Zero();   ///< M_r^-1 at static equilibrium
   Vec7 z_static = Vec7::Zero();              ///< ride coordinates at static equilibrium
   std::array<CornerModel, 4> corners;
+  /// Half-widths of the box around static equilibrium over which every f*_i was fitted:
+  /// (z_CG [m], phi [rad], theta [rad], z_i [m]) (FitOptions constraint_*; the model file's
+  /// provenance.constraint_domain). All zero if unknown.
+  std::array<double, 4> constraint_domain{};
 };
 
 /// Output of f_mb and f_c with their Jacobians with respect to x (eq. 53).
@@ -94,9 +98,14 @@ class ReducedModel {
   void accelerations(const StateVec& x, ModelDerivatives* out, bool jacobians = false) const;
 
   /// f_c: dl_dot from z_dot and dl (eqs. 43-47, 55), or from z_dot and z (kConstraintGradient).
-  /// With `jacobians`, also d dl_dot / d x.
+  /// With `jacobians`, also d dl_dot / d x. gradient_extent (kConstraintGradient only, > 0): the
+  /// gradient of f*_i is evaluated with each variable of v clamped to gradient_extent times
+  /// constraint_domain, so beyond that box f* is continued linearly (its gradient frozen at the
+  /// box's face, that direction's Hessian terms zero) instead of as the fitted quadratic, whose
+  /// gradient far outside its fit can take any value; 0 (or an unknown domain) = not clamped.
   void strut_rates(const StateVec& x, ModelDerivatives* out, bool jacobians = false,
-                   StrutKinematics kinematics = StrutKinematics::kMotionRatio) const;
+                   StrutKinematics kinematics = StrutKinematics::kMotionRatio,
+                   double gradient_extent = 0.0) const;
 
   /// f*: the strut length the constraint implies at ride coordinates z [m] (eq. 61), and
   /// optionally its gradient with respect to z (7).

@@ -218,6 +218,46 @@ TEST_F(EkfModelTest, FlatRoadTestDownWeightsTheContactDummiesOverAnObstacle) {
   }
 }
 
+TEST_F(EkfModelTest, ConstraintGradientIsFrozenBeyondItsExtentAndItsJacobianStaysExact) {
+  // FL wheel 0.20 m above static (2.5 x the 0.06 m of the fit box is 0.15 m): the gradient of
+  // f*_FL is that at 0.15 m, so dl_dot_FL = g(v clamped) . v_dot, and the Jacobian of the time
+  // update still equals central differences (away from the box's face). Inside the extent the
+  // variant is the unclamped constraint-gradient f_c, bit for bit.
+  const FilterVariant ridesense = filter_variant("ridesense");
+  ASSERT_EQ(ridesense.gradient_extent, 2.5);
+  const auto& domain = model_->parameters().constraint_domain;
+  ASSERT_GT(domain[3], 0.0);
+  FilterVariant unclamped = ridesense;
+  unclamped.gradient_extent = 0.0;
+  StateVec x = moving_state();
+  const int fl = StateIndex::kZ + StateIndex::kWheel;
+  x[fl] = model_->parameters().z_static[StateIndex::kWheel] + 0.20;
+  x[StateIndex::kZr] = x[fl] - 0.29;  // its road with it: tyre loaded
+  reduced::ModelDerivatives d, free;
+  model_->strut_rates(x, &d, true, reduced::StrutKinematics::kConstraintGradient, 2.5);
+  model_->strut_rates(x, &free, true, reduced::StrutKinematics::kConstraintGradient, 0.0);
+  const reduced::Vec7 z = x.segment<7>(StateIndex::kZ);
+  const reduced::Vec7 zs = model_->parameters().z_static;
+  std::array<double, 4> v = {z[0] - zs[0], z[1] - zs[1], z[2] - zs[2], 2.5 * domain[3]};
+  const auto g = model_->parameters().corners[0].constraint.gradient(v);
+  const int idx[4] = {StateIndex::kZcg, StateIndex::kRoll, StateIndex::kPitch, StateIndex::kWheel};
+  double rate = 0.0;
+  for (int a = 0; a < 4; ++a) rate += g[a] * x[StateIndex::kZDot + idx[a]];
+  EXPECT_NEAR(d.dl_dot[0], rate, 1e-15);
+  EXPECT_GT(std::abs(d.dl_dot[0] - free.dl_dot[0]), 1e-6);  // the quadratic's gradient differs
+  EXPECT_EQ(d.dl_dot_jacobian(0, StateIndex::kZ + StateIndex::kWheel), 0.0);  // frozen direction
+  for (int i = 1; i < 4; ++i) EXPECT_EQ(d.dl_dot[i], free.dl_dot[i]);  // other corners inside
+  StateMat a;
+  propagate(*model_, x, 1e-3, &a, nullptr, ridesense);
+  EXPECT_LT(worst_time_update_error(x, a, 1e-7, ridesense), 1e-6);
+  // Inside the extent: the same bits as without it.
+  const StateVec inside = moving_state();
+  StateMat a1, a2;
+  EXPECT_EQ(propagate(*model_, inside, 1e-3, &a1, nullptr, ridesense),
+            propagate(*model_, inside, 1e-3, &a2, nullptr, unclamped));
+  EXPECT_EQ(a1, a2);
+}
+
 TEST(FilterVariant, NamesAndThePaperDefaults) {
   EXPECT_TRUE(FilterVariant{}.is_paper());
   EXPECT_TRUE(filter_variant("paper").is_paper());
@@ -227,6 +267,10 @@ TEST(FilterVariant, NamesAndThePaperDefaults) {
   FilterVariant other;
   other.zr_gate = 0.5;
   EXPECT_EQ(filter_variant_name(other), "");
+  FilterVariant looser = filter_variant("ridesense");
+  looser.gradient_extent = 3.0;
+  EXPECT_FALSE(looser.is_paper());
+  EXPECT_EQ(filter_variant_name(looser), "");
   EXPECT_THROW(filter_variant("kalman"), std::invalid_argument);
 }
 

@@ -14,6 +14,7 @@
 #include "io/text_file.h"
 #include "pipeline/evaluate.h"
 #include "pipeline/report.h"
+#include "pipeline/tables.h"
 
 namespace {
 
@@ -107,21 +108,11 @@ int main(int argc, char** argv) {
     options.check_fingerprint = !no_fingerprint;
     const auto runs = pipeline::evaluate_estimates(files, refs, options);
     const auto rows = pipeline::group_runs(runs, group_by, relative);
+    const evaluation::Table table = pipeline::group_table(rows, group_by);
     std::cout << (relative ? "RMSE relative to the steady state" : "RMSE") << ", " << runs.size()
               << " runs, grouped by " << group_by << "\n\n"
-              << pipeline::format_group_table(rows, group_by);
-    if (!csv_path.empty()) {
-      std::string csv = "estimator,group,variable,runs,mean,std,max,max_abs_mean\n";
-      for (const auto& row : rows)
-        for (int m = 0; m < pipeline::kMetricCount; ++m) {
-          if (row.rmse[m].count == 0) continue;
-          char b[160];
-          std::snprintf(b, sizeof b, ",%zu,%.17g,%.17g,%.17g,%.17g\n", row.rmse[m].count, row.rmse[m].mean,
-                        row.rmse[m].std, row.rmse[m].max, row.max_abs[m].mean);
-          csv += row.estimator + "," + row.group + "," + pipeline::metric_key(static_cast<pipeline::Metric>(m)) + b;
-        }
-      io::write_file_atomically(csv_path, csv);
-    }
+              << table.markdown();
+    if (!csv_path.empty()) io::write_file_atomically(csv_path, table.csv());
     if (!runs_csv_path.empty()) io::write_file_atomically(runs_csv_path, pipeline::runs_csv(runs, relative));
     return 0;
   } catch (const io::ConfigError& e) {

@@ -17,17 +17,12 @@
 #include "io/reference_file.h"
 #include "io/text_file.h"
 #include "pipeline/output_error.h"
+#include "pipeline/tables.h"
 
 namespace ridesense::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
 
 bool same_provenance(const EstimateProvenance& a, const EstimateProvenance& b) {
   return a.scenario_id == b.scenario_id && a.estimator == b.estimator &&
@@ -211,61 +206,47 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
   return summary;
 }
 
-namespace {
-
-struct Metric10 {
-  const char* key;
-  const char* label;
-  double RunErrors::*member;
-  bool asymmetric_only;
-};
-constexpr Metric10 kMetrics10[] = {
-    {"pitch", "Pitch [rad]", &RunErrors::pitch, false},
-    {"roll", "Roll [rad]", &RunErrors::roll, true},
-    {"suspension_deflection", "Suspension deflection [m]", &RunErrors::suspension_deflection, false},
-    {"contact_point_height", "Contact point height [m]", &RunErrors::contact_point_height, false},
-    {"loaded_radius", "Loaded radius [m]", &RunErrors::loaded_radius, false}};
-
-std::string table_10_11_key(bool symmetric, int estimator, const Metric10& m) {
-  return std::string(symmetric ? "table10_rmse_symmetric" : "table11_rmse_asymmetric") +
-         ".estimator" + std::to_string(estimator) + "." + m.key;
+std::vector<GroupRow> group_summary(const EkfRunSummary& summary) {
+  struct Entry {
+    Metric metric;
+    double RunErrors::*member;
+  };
+  static constexpr Entry kEntries[] = {{Metric::kPitch, &RunErrors::pitch},
+                                       {Metric::kRoll, &RunErrors::roll},
+                                       {Metric::kSuspensionDeflection, &RunErrors::suspension_deflection},
+                                       {Metric::kContactPointHeight, &RunErrors::contact_point_height},
+                                       {Metric::kLoadedRadius, &RunErrors::loaded_radius}};
+  std::vector<std::string> estimators;
+  for (const auto& r : summary.runs)
+    if (std::find(estimators.begin(), estimators.end(), r.estimator) == estimators.end())
+      estimators.push_back(r.estimator);
+  std::vector<GroupRow> rows;
+  for (const auto& estimator : estimators)
+    for (const bool symmetric : {true, false}) {
+      GroupRow row;
+      row.estimator = estimator;
+      row.group = symmetric ? "symmetric" : "asymmetric";
+      for (const Entry& e : kEntries) {
+        std::vector<double> values;
+        for (const auto& r : summary.runs)
+          if (r.ok && r.estimator == estimator && r.symmetric == symmetric) values.push_back(r.errors.*(e.member));
+        if (values.empty()) continue;
+        row.rmse[static_cast<int>(e.metric)] = evaluation::aggregate(values);
+        row.runs = values.size();
+      }
+      if (row.runs > 0) rows.push_back(row);
+    }
+  return rows;
 }
 
-}  // namespace
-
 void check_paper_tables_10_11(const io::PaperTables& paper) {
-  for (const bool symmetric : {true, false})
-    for (int e = 1; e <= 2; ++e)
-      for (const Metric10& m : kMetrics10)
-        if (!(symmetric && m.asymmetric_only)) (void)paper.triple(table_10_11_key(symmetric, e, m));
+  for (const GroupTableSpec* spec : {&kTable10, &kTable11}) check_paper_rmse_table(*spec, paper);
 }
 
 std::string format_tables_10_11(const EkfRunSummary& summary, const io::PaperTables& paper) {
+  const std::vector<GroupRow> rows = group_summary(summary);
   std::string out;
-  for (int group = 0; group < 2; ++group) {
-    const bool symmetric = group == 0;
-    out += std::string(symmetric ? "Table 10: RMSE, symmetric runs" : "Table 11: RMSE, asymmetric runs") +
-           " (mean / std / max over runs; ours | paper | ours/paper)\n\n";
-    out += "| estimator | variable | ours mean | ours std | ours max | paper mean | paper std | paper max | ratio of means |\n";
-    out += "|---|---|---|---|---|---|---|---|---|\n";
-    for (int e = 1; e <= 2; ++e) {
-      const std::string name = e == 1 ? "imu" : "imu+deflection";
-      for (const Metric10& m : kMetrics10) {
-        if (symmetric && m.asymmetric_only) continue;
-        std::vector<double> values;
-        for (const auto& r : summary.runs)
-          if (r.ok && r.estimator == name && r.symmetric == symmetric) values.push_back(r.errors.*(m.member));
-        if (values.empty()) continue;
-        const evaluation::Aggregate a = evaluation::aggregate(values);
-        const auto p = paper.triple(table_10_11_key(symmetric, e, m));
-        out += "| " + std::to_string(e) + " (" + name + ") | " + m.label + " | " + fmt(a.mean) + " | " +
-               fmt(a.std) + " | " + fmt(a.max) + " | ";
-        out += p ? fmt((*p)[0]) + " | " + fmt((*p)[1]) + " | " + fmt((*p)[2]) + " | " + fmt(a.mean / (*p)[0]) + " |\n"
-                 : "- | - | - | - |\n";
-      }
-    }
-    out += "\n";
-  }
+  for (const GroupTableSpec* spec : {&kTable10, &kTable11}) out += titled_markdown(rmse_table(*spec, rows, nullptr, paper)) + "\n";
   return out;
 }
 

@@ -8,6 +8,7 @@
 
 #include "io/paper_tables.h"
 #include "pipeline/estimation.h"
+#include "pipeline/evaluate.h"
 
 namespace ridesense::pipeline {
 
@@ -62,11 +63,16 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
                              const estimation::TuningParameters& tuning,
                              const EkfRunOptions& options, std::ostream* progress = nullptr);
 
+/// The errors of the runs that finished, per estimator and group ("symmetric", "asymmetric"), as
+/// group_runs(..., "symmetry") gives them for estimate files (RMSE only; no z_CG, no max abs).
+std::vector<GroupRow> group_summary(const EkfRunSummary& summary);
+
 /// Looks up every entry of Tables 10-11 that format_tables_10_11 prints: a malformed one is an
 /// io::ConfigError now, before the work (docs/bad_inputs.md, G5); an absent one prints as "-".
 void check_paper_tables_10_11(const io::PaperTables& paper);
 
-/// Mean / std / max of each error per estimator and group, ours beside Tables 10-11.
+/// Tables 10-11 (pipeline/tables.h, rmse_table(), as in report.md) of group_summary(summary),
+/// each with its title.
 std::string format_tables_10_11(const EkfRunSummary& summary, const io::PaperTables& paper);
 
 }  // namespace ridesense::pipeline

@@ -34,17 +34,6 @@ constexpr std::array<MetricInfo, kMetricCount> kMetrics = {{
 
 std::vector<double> table_column(const io::Table& t, std::size_t c) { return t.column(c); }
 
-std::string g9(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
-}
-std::string g3(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
-
 void check_lengths(const RideSignals& a, const RideSignals& b, const std::string& what) {
   if (a.pitch.size() != b.pitch.size() || a.pitch.empty())
     throw std::invalid_argument(what + ": " + std::to_string(a.pitch.size()) +
@@ -187,26 +176,29 @@ const ReferenceSet::Run& ReferenceSet::get(const std::string& id) {
   return *runs_.emplace(id, std::move(run)).first->second;
 }
 
-namespace {
-
-EvaluatedRun evaluate_one(const std::string& path, const std::string& id, const std::string& estimator,
-                          const RideSignals& estimate, ReferenceSet& references,
-                          const EvaluateOptions& options) {
-  const ReferenceSet::Run& ref = references.get(id);
+EvaluatedRun evaluate_run(const std::string& path, const std::string& id, const std::string& estimator,
+                          const RideSignals& estimate, const vehicle::Scenario& scenario, const RideSignals& truth) {
   EvaluatedRun run;
   run.id = id;
   run.estimator = estimator;
   run.path = path;
-  run.scenario = ref.scenario;
+  run.scenario = scenario;
+  const evaluation::SteadyStateWindow w = evaluation::samples_before(truth.time, scenario.obstacle_time);
+  run.errors = compare_runs(estimate, truth);
+  run.relative = compare_runs(estimate, truth, &w);
+  return run;
+}
+
+namespace {
+
+EvaluatedRun evaluate_one(const std::string& path, const std::string& id, const std::string& estimator,
+                          const RideSignals& estimate, ReferenceSet& references) {
+  const ReferenceSet::Run& ref = references.get(id);
   if (estimate.pitch.size() != ref.truth.pitch.size())
     throw std::invalid_argument(path + ": " + std::to_string(estimate.pitch.size()) +
                                 " samples, its reference " + ref.path + " has " +
                                 std::to_string(ref.truth.pitch.size()));
-  (void)options;
-  const evaluation::SteadyStateWindow w = evaluation::samples_before(ref.truth.time, ref.scenario.obstacle_time);
-  run.errors = compare_runs(estimate, ref.truth);
-  run.relative = compare_runs(estimate, ref.truth, &w);
-  return run;
+  return evaluate_run(path, id, estimator, estimate, ref.scenario, ref.truth);
 }
 
 }  // namespace
@@ -224,13 +216,13 @@ std::vector<EvaluatedRun> evaluate_estimates(const std::vector<std::string>& fil
                                   " has '" + ref.fingerprint +
                                   "' (estimates of another dataset; re-run ekf-run)");
     runs.push_back(evaluate_one(path, est.provenance.scenario_id, est.provenance.estimator,
-                                ride_signals(est.time, est.state), references, options));
+                                ride_signals(est.time, est.state), references));
   }
   return runs;
 }
 
 std::vector<EvaluatedRun> evaluate_openloop(const std::vector<std::string>& files, ReferenceSet& references,
-                                            const EvaluateOptions& options) {
+                                            const EvaluateOptions& /*options: no check applies yet*/) {
   std::vector<EvaluatedRun> runs;
   for (const auto& path : files) {
     const io::Hdf5Reader r(path);
@@ -250,7 +242,7 @@ std::vector<EvaluatedRun> evaluate_openloop(const std::vector<std::string>& file
       s.loaded_radius[i] = rl.column(i);
     }
     s.has_contact_height = false;
-    runs.push_back(evaluate_one(path, id, "openloop", s, references, options));
+    runs.push_back(evaluate_one(path, id, "openloop", s, references));
   }
   return runs;
 }
@@ -337,33 +329,11 @@ std::vector<GroupRow> group_runs(const std::vector<EvaluatedRun>& runs, const st
   return rows;
 }
 
-std::string runs_csv(const std::vector<EvaluatedRun>& runs, bool relative) {
-  std::string out = "id,estimator,shape,speed,height,length,side";
-  for (const auto& m : kMetrics) out += std::string(",") + m.key + "_rmse";
-  for (const auto& m : kMetrics) out += std::string(",") + m.key + "_max_abs";
-  out += ",path\n";
-  for (const auto& r : runs) {
-    out += r.id + "," + r.estimator + "," + vehicle::to_string(r.scenario.shape) + "," +
-           g9(r.scenario.speed) + "," + g9(r.scenario.height) + "," + g9(r.scenario.length) + "," +
-           vehicle::to_string(r.scenario.side);
-    for (double v : r.get(relative).rmse) out += "," + (std::isfinite(v) ? g9(v) : std::string());
-    for (double v : r.get(relative).max_abs) out += "," + (std::isfinite(v) ? g9(v) : std::string());
-    out += "," + r.path + "\n";
-  }
-  return out;
-}
-
-std::string format_group_table(const std::vector<GroupRow>& rows, const std::string& field) {
-  std::string out = "| estimator | " + field + " | runs | variable | RMSE mean | RMSE std | RMSE max | max abs mean |\n";
-  out += "|---|---|---|---|---|---|---|---|\n";
-  for (const auto& row : rows)
-    for (int m = 0; m < kMetricCount; ++m) {
-      if (row.rmse[m].count == 0) continue;
-      out += "| " + row.estimator + " | " + row.group + " | " + std::to_string(row.rmse[m].count) + " | " +
-             kMetrics[m].label + " | " + g3(row.rmse[m].mean) + " | " + g3(row.rmse[m].std) + " | " +
-             g3(row.rmse[m].max) + " | " + g3(row.max_abs[m].mean) + " |\n";
-    }
-  return out;
+const GroupRow* find_group_row(const std::vector<GroupRow>& rows, const std::string& estimator,
+                               const std::string& group) {
+  for (const auto& r : rows)
+    if (r.estimator == estimator && r.group == group) return &r;
+  return nullptr;
 }
 
 }  // namespace ridesense::pipeline

@@ -54,7 +54,8 @@ struct RideSignals {
   bool has_contact_height = true;
 };
 
-/// From the 30-entry states of eq. 53 (an estimate, or a truth built by truth_states()).
+/// From the 30-entry states of eq. 53 (an estimate, or a truth built by truth_states(), or an
+/// open-loop trajectory, whose contact heights are the road input and not compared).
 RideSignals ride_signals(const std::vector<double>& time, const std::vector<reduced::StateVec>& states);
 /// From a reference file's truth tables.
 RideSignals reference_signals(const io::ReferenceFile& ref);
@@ -110,6 +111,12 @@ struct EvaluateOptions {
   bool check_fingerprint = true;
 };
 
+/// One run evaluated: `estimate` against `truth` (the reference run of `scenario`), absolute
+/// errors and errors relative to the steady state over the lead-in before the obstacle. Throws
+/// std::invalid_argument naming `path` if the sample counts differ.
+EvaluatedRun evaluate_run(const std::string& path, const std::string& id, const std::string& estimator,
+                          const RideSignals& estimate, const vehicle::Scenario& scenario, const RideSignals& truth);
+
 /// Evaluates estimate files (pipeline::write_estimate_file). Throws io::Hdf5Error for an
 /// unreadable file and std::invalid_argument for a mismatch (fingerprint, sample count), each
 /// naming the file.
@@ -145,10 +152,8 @@ struct GroupRow {
 std::vector<GroupRow> group_runs(const std::vector<EvaluatedRun>& runs, const std::string& field,
                                  bool relative = false);
 
-/// One row per run: id, estimator, scenario fields, rmse and max_abs of every metric (%.9g).
-std::string runs_csv(const std::vector<EvaluatedRun>& runs, bool relative = false);
-
-/// A Markdown table of `rows` (mean / std / max of the RMSE of every applicable metric).
-std::string format_group_table(const std::vector<GroupRow>& rows, const std::string& field);
+/// The row of `estimator` and `group` among `rows`, or nullptr.
+const GroupRow* find_group_row(const std::vector<GroupRow>& rows, const std::string& estimator,
+                               const std::string& group);
 
 }  // namespace ridesense::pipeline

@@ -16,6 +16,7 @@
 #include "io/reference_file.h"
 #include "io/text_file.h"
 #include "pipeline/output_error.h"
+#include "pipeline/tables.h"
 #include "reduced/open_loop.h"
 
 namespace ridesense::pipeline {
@@ -23,12 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using reduced::StateIndex;
-
-std::vector<double> column(const io::Table& t, std::size_t c) {
-  std::vector<double> v(t.rows);
-  for (std::size_t r = 0; r < t.rows; ++r) v[r] = t.at(r, c);
-  return v;
-}
 
 
 void write_trajectory(const std::string& path, const std::string& id,
@@ -56,8 +51,8 @@ void write_trajectory(const std::string& path, const std::string& id,
   w.commit();
 }
 
-OpenLoopRun validate_one(const reduced::ReducedModel& model, const std::string& path,
-                         const OpenLoopOptions& options) {
+EvaluatedRun validate_one(const reduced::ReducedModel& model, const std::string& path,
+                          const OpenLoopOptions& options) {
   const io::ReferenceFile ref = io::read_reference_file(path);
   const vehicle::RoadInput road(ref.scenario, ref.wheelbase);
   const double step = ref.truth_time.rows > 1 ? ref.truth_time.at(1, 0) - ref.truth_time.at(0, 0) : 1e-3;
@@ -68,50 +63,16 @@ OpenLoopRun validate_one(const reduced::ReducedModel& model, const std::string& 
   if (traj.time.size() != ref.truth_time.rows)
     throw std::runtime_error(path + ": open-loop samples " + std::to_string(traj.time.size()) +
                              " do not match the reference's " + std::to_string(ref.truth_time.rows));
-  const std::size_t n = traj.time.size();
-  OpenLoopRun run;
-  run.id = ref.scenario_id;
-  run.path = path;
-  for (int j = 0; j < 3; ++j) {
-    std::vector<double> est(n);
-    for (std::size_t k = 0; k < n; ++k) est[k] = traj.state[k][StateIndex::kZ + j];
-    const std::vector<double> truth = column(ref.z, j);
-    run.rmse[j] = evaluation::rmse(est, truth);
-    run.max_abs[j] = evaluation::max_abs_error(est, truth);
-  }
-  evaluation::CornerSignals dl_est, dl_ref, rl_est, rl_ref;
-  for (int i = 0; i < 4; ++i) {
-    dl_est[i].resize(n);
-    rl_est[i].resize(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      const auto& x = traj.state[k];
-      dl_est[i][k] = x[StateIndex::kDl + i];
-      rl_est[i][k] = x[StateIndex::kZ + StateIndex::kWheel + i] - x[StateIndex::kZr + i];
-    }
-    dl_ref[i] = column(ref.strut_length, i);
-    rl_ref[i] = column(ref.loaded_radius, i);
-  }
-  run.rmse[3] = evaluation::mean_corner_rmse(dl_est, dl_ref);
-  run.max_abs[3] = evaluation::mean_corner_max_abs(dl_est, dl_ref);
-  run.rmse[4] = evaluation::mean_corner_rmse(rl_est, rl_ref);
-  run.max_abs[4] = evaluation::mean_corner_max_abs(rl_est, rl_ref);
+  const std::string out_path = (fs::path(options.output_dir) / (ref.scenario_id + ".h5")).string();
+  RideSignals estimate = ride_signals(traj.time, traj.state);
+  estimate.has_contact_height = false;  // the open-loop contact heights are the road input itself
+  EvaluatedRun run = evaluate_run(options.write_trajectories ? out_path : path, ref.scenario_id, "openloop", estimate,
+                                  ref.scenario, reference_signals(ref));
   if (options.write_trajectories)
     write_output([&] {
-      write_trajectory((fs::path(options.output_dir) / (ref.scenario_id + ".h5")).string(),
-                       ref.scenario_id, traj);
+      write_trajectory(out_path, ref.scenario_id, traj);
     });
   return run;
-}
-
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
-std::string full(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
 }
 
 }  // namespace
@@ -153,87 +114,30 @@ Table6 run_open_loop_validation(const reduced::ReducedModel& model, const OpenLo
   worker();
   for (auto& t : pool) t.join();
   if (first_error) std::rethrow_exception(first_error);
-  for (int s = 0; s < 5; ++s) {
-    std::vector<double> r, m;
-    for (const auto& run : table.runs) {
-      r.push_back(run.rmse[s]);
-      m.push_back(run.max_abs[s]);
-    }
-    table.rmse[s] = evaluation::aggregate(r);
-    table.max_abs[s] = evaluation::aggregate(m);
-  }
+  table.all = group_runs(table.runs, "all").at(0);
   return table;
 }
 
 void check_paper_table6(const std::string& paper_tables_path) {
-  const io::PaperTables paper = io::PaperTables::load(paper_tables_path);
-  for (const char* signal : kTable6Signals)
-    for (const char* metric : {".rmse", ".max_abs"})
-      (void)paper.triple(std::string("table6_reduced_vs_reference.") + signal + metric);
+  check_paper_table6(io::PaperTables::load(paper_tables_path));
 }
 
 std::string format_table6(const Table6& table, const std::string& paper_tables_path) {
-  const io::PaperTables paper = io::PaperTables::load(paper_tables_path);
-  static const std::array<const char*, 5> labels = {"Centre of gravity [m]", "Roll angle [rad]",
-                                                    "Pitch angle [rad]", "Suspension deflection [m]",
-                                                    "Loaded radius [m]"};
-  std::string out = "Table 6: reduced vs reference model, open loop, " +
-                    std::to_string(table.runs.size()) +
-                    " runs (mean / std / max over runs; ours | paper | ours/paper)\n\n";
-  out += "| variable | metric | ours mean | ours std | ours max | paper mean | paper std | paper max | ratio of means |\n";
-  out += "|---|---|---|---|---|---|---|---|---|\n";
-  for (int s = 0; s < 5; ++s) {
-    for (int metric = 0; metric < 2; ++metric) {
-      const evaluation::Aggregate& a = metric == 0 ? table.rmse[s] : table.max_abs[s];
-      const std::string key = std::string("table6_reduced_vs_reference.") + kTable6Signals[s] +
-                              (metric == 0 ? ".rmse" : ".max_abs");
-      const auto p = paper.triple(key);
-      out += "| " + std::string(labels[s]) + " | " + (metric == 0 ? "RMSE" : "max abs") + " | " +
-             fmt(a.mean) + " | " + fmt(a.std) + " | " + fmt(a.max) + " | ";
-      if (p) {
-        out += fmt((*p)[0]) + " | " + fmt((*p)[1]) + " | " + fmt((*p)[2]) + " | " +
-               fmt(a.mean / (*p)[0]) + " |\n";
-      } else {
-        out += "- | - | - | - |\n";
-      }
-    }
-  }
-  return out;
+  return titled_markdown(table6(table.all, io::PaperTables::load(paper_tables_path)));
 }
 
 void write_table6(const Table6& table, const std::string& paper_tables_path,
                   const std::string& output_dir) {
   fs::create_directories(output_dir);
   const fs::path dir(output_dir);
-  io::write_file_atomically((dir / "table6.md").string(), format_table6(table, paper_tables_path));
-  std::string csv = "signal,metric,mean,std,max,runs\n";
-  std::string json = "{\n  \"table6_reduced_vs_reference\": {\n";
-  for (int s = 0; s < 5; ++s) {
-    json += std::string("    \"") + kTable6Signals[s] + "\": {";
-    for (int metric = 0; metric < 2; ++metric) {
-      const evaluation::Aggregate& a = metric == 0 ? table.rmse[s] : table.max_abs[s];
-      const char* name = metric == 0 ? "rmse" : "max_abs";
-      csv += std::string(kTable6Signals[s]) + "," + name + "," + full(a.mean) + "," + full(a.std) +
-             "," + full(a.max) + "," + std::to_string(a.count) + "\n";
-      json += std::string(metric ? ", " : "") + "\"" + name + "\": [" + full(a.mean) + ", " +
-              full(a.std) + ", " + full(a.max) + "]";
-    }
-    json += s < 4 ? "},\n" : "}\n";
-  }
-  json += "  },\n  \"runs\": " + std::to_string(table.runs.size()) + "\n}\n";
-  io::write_file_atomically((dir / "table6.csv").string(), csv);
-  io::write_file_atomically((dir / "table6.json").string(), json);
-  std::string runs = "scenario";
-  for (const char* s : kTable6Signals) runs += std::string(",rmse_") + s;
-  for (const char* s : kTable6Signals) runs += std::string(",max_abs_") + s;
-  runs += "\n";
-  for (const auto& r : table.runs) {
-    runs += r.id;
-    for (double v : r.rmse) runs += "," + full(v);
-    for (double v : r.max_abs) runs += "," + full(v);
-    runs += "\n";
-  }
-  io::write_file_atomically((dir / "runs.csv").string(), runs);
+  const evaluation::Table t = table6(table.all, io::PaperTables::load(paper_tables_path));
+  io::write_file_atomically((dir / "table6.md").string(), titled_markdown(t));
+  io::write_file_atomically((dir / "table6.csv").string(), t.csv());
+  io::write_file_atomically((dir / "table6.json").string(), "{\n  " + evaluation::json_quoted(t.key()) + ": " + t.json() +
+                                                                ",\n  \"runs\": " + std::to_string(table.runs.size()) +
+                                                                "\n}\n");
+  // All digits, as before the layout became the report's per-run file's (which has kRunDigits).
+  io::write_file_atomically((dir / "runs.csv").string(), runs_table(table.runs, false).csv(evaluation::kExactDigits));
 }
 
 }  // namespace ridesense::pipeline

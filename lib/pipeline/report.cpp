@@ -19,65 +19,33 @@
 #include "io/text_file.h"
 #include "pipeline/consistency.h"
 #include "pipeline/evaluate.h"
+#include "pipeline/tables.h"
 
 namespace ridesense::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string g3(double v) {
-  if (!std::isfinite(v)) return "-";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
-std::string g17(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      out += b;
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
-}
-std::string json_triple(const evaluation::Aggregate& a) {
-  return "[" + g17(a.mean) + ", " + g17(a.std) + ", " + g17(a.max) + "]";
-}
-std::string ratio(double ours, double paper) { return paper != 0 ? g3(ours / paper) : "-"; }
+using evaluation::format_number;
+using evaluation::json_quoted;
 
-const char* estimator_key(const std::string& estimator) {
-  return estimator == "imu" ? "estimator1" : estimator == "imu+deflection" ? "estimator2" : nullptr;
+/// A present table of the report: its key, title and three renderings.
+ReportTable rendered(const evaluation::Table& table, std::string runs_csv = "", std::string note = "") {
+  ReportTable t;
+  t.key = table.key();
+  t.title = table.title();
+  t.present = true;
+  t.markdown = note + table.markdown();
+  t.csv = table.csv();
+  t.json = table.json();
+  t.runs_csv = std::move(runs_csv);
+  return t;
 }
 
 /// Estimate files under <dir>/<estimator>/ for every estimator sub-folder present (sorted).
 std::vector<std::string> estimates_under(const fs::path& dir) {
   if (!fs::is_directory(dir)) return {};
   return estimate_files_in(dir.string());
-}
-
-/// The variables of a paper table block, or the default list if the paper lacks it.
-std::vector<std::string> variables(const io::PaperTables& paper, const std::string& block, bool asymmetric) {
-  if (auto keys = paper.keys(block)) return *keys;
-  std::vector<std::string> v = {"pitch", "suspension_deflection", "contact_point_height", "loaded_radius"};
-  if (asymmetric) v.insert(v.begin() + 1, "roll");
-  return v;
-}
-
-const GroupRow* find_row(const std::vector<GroupRow>& rows, const std::string& estimator, const std::string& group) {
-  for (const auto& r : rows)
-    if (r.estimator == estimator && r.group == group) return &r;
-  return nullptr;
 }
 
 ReportTable missing_table(std::string key, std::string title, std::string why) {
@@ -90,9 +58,9 @@ ReportTable missing_table(std::string key, std::string title, std::string why) {
 
 // ---- Table 6 -------------------------------------------------------------------------------
 
-ReportTable table6(const ReportOptions& o, const io::PaperTables& paper, ReferenceSet& refs,
+ReportTable openloop_report_table(const ReportOptions& o, const io::PaperTables& paper, ReferenceSet& refs,
                    std::map<std::string, std::size_t>* counts) {
-  const std::string key = "table6_reduced_vs_reference";
+  const std::string key = kTable6Key;
   const std::string title = "Table 6: reduced model against the reference, open loop (all runs)";
   const fs::path dir = fs::path(o.results_dir) / "openloop";
   std::vector<std::string> files;
@@ -103,39 +71,7 @@ ReportTable table6(const ReportOptions& o, const io::PaperTables& paper, Referen
   std::sort(files.begin(), files.end());
   const auto runs = evaluate_openloop(files, refs, {});
   (*counts)[dir.string()] = runs.size();
-  const auto rows = group_runs(runs, "all");
-  const GroupRow& row = rows.at(0);
-  ReportTable t;
-  t.key = key;
-  t.title = title + ", " + std::to_string(runs.size()) + " runs";
-  t.present = true;
-  t.markdown = "| variable | metric | ours mean | ours std | ours max | paper mean | paper std | paper max | ratio of means |\n"
-               "|---|---|---|---|---|---|---|---|---|\n";
-  t.csv = "variable,metric,mean,std,max,paper_mean,paper_std,paper_max\n";
-  t.json = "{";
-  const Metric metrics[] = {Metric::kCentreOfGravity, Metric::kRoll, Metric::kPitch,
-                            Metric::kSuspensionDeflection, Metric::kLoadedRadius};
-  bool first = true;
-  for (Metric m : metrics) {
-    const int i = static_cast<int>(m);
-    t.json += std::string(first ? "" : ", ") + quoted(metric_key(m)) + ": {\"rmse\": " + json_triple(row.rmse[i]) +
-              ", \"max_abs\": " + json_triple(row.max_abs[i]) + "}";
-    first = false;
-    for (const char* which : {"rmse", "max_abs"}) {
-      const evaluation::Aggregate& a = std::string(which) == "rmse" ? row.rmse[i] : row.max_abs[i];
-      const auto p = paper.triple(key + "." + metric_key(m) + "." + which);
-      t.markdown += std::string("| ") + metric_label(m) + " | " + which + " | " + g3(a.mean) + " | " + g3(a.std) +
-                    " | " + g3(a.max) + " | " +
-                    (p ? g3((*p)[0]) + " | " + g3((*p)[1]) + " | " + g3((*p)[2]) + " | " + ratio(a.mean, (*p)[0])
-                       : std::string("- | - | - | -")) +
-                    " |\n";
-      t.csv += std::string(metric_key(m)) + "," + which + "," + g17(a.mean) + "," + g17(a.std) + "," + g17(a.max) +
-               "," + (p ? g17((*p)[0]) + "," + g17((*p)[1]) + "," + g17((*p)[2]) : std::string(",,")) + "\n";
-    }
-  }
-  t.json += "}";
-  t.runs_csv = runs_csv(runs);
-  return t;
+  return rendered(table6(group_runs(runs, "all").at(0), paper), runs_csv(runs));
 }
 
 // ---- Tables 8-9 ----------------------------------------------------------------------------
@@ -167,16 +103,7 @@ std::vector<ReportTable> tables8_9(const ReportOptions& o, const io::PaperTables
     throw std::invalid_argument(path.string() + ": no column '" + name + "' in its header");
   };
   const std::size_t c_set = column("set"), c_key = column("paper_key"), c_min = column("min"), c_max = column("max");
-  std::vector<ReportTable> tables(2);
-  for (int t = 0; t < 2; ++t) {
-    tables[t].key = keys[t];
-    tables[t].title = titles[t];
-    tables[t].present = true;
-    tables[t].markdown = "| measurement set | ours (min-max over sampled states) | paper |\n|---|---|---|\n";
-    tables[t].csv = "set,ours,paper\n";
-    tables[t].json = "{";
-  }
-  std::array<bool, 2> first = {true, true};
+  std::array<std::vector<RankRow>, 2> rows;
   int line_no = 1;
   while (std::getline(in, line)) {
     ++line_no;
@@ -193,67 +120,18 @@ std::vector<ReportTable> tables8_9(const ReportOptions& o, const io::PaperTables
     if (t < 0) continue;  // the estimators' own sets: not in the paper's tables
     const std::string ours = cells[c_min] == cells[c_max] ? cells[c_min] : cells[c_min] + "-" + cells[c_max];
     const std::string their = paper.text(pkey).value_or("-");
-    tables[t].markdown += "| " + cells[c_set] + " | " + ours + " | " + their + " |\n";
-    tables[t].csv += cells[c_set] + "," + ours + "," + their + "\n";
-    tables[t].json += std::string(first[t] ? "" : ", ") + quoted(cells[c_set]) + ": " + quoted(ours);
-    first[t] = false;
+    rows[t].push_back({cells[c_set], ours, their});
   }
-  for (auto& t : tables) t.json += "}";
-  return tables;
+  return {rendered(rank_table(keys[0], titles[0], rows[0])), rendered(rank_table(keys[1], titles[1], rows[1]))};
 }
 
 // ---- Tables 10-13 --------------------------------------------------------------------------
 
-struct GroupTableSpec {
-  std::string key, title, group;  // group: "symmetric" / "asymmetric"
-};
-
-ReportTable rmse_table(const GroupTableSpec& spec, const std::vector<EvaluatedRun>& runs,
-                       const std::vector<GroupRow>& rows, const std::vector<GroupRow>* nominal,
-                       const io::PaperTables& paper, bool relative) {
-  ReportTable t;
-  t.key = spec.key;
-  t.title = spec.title;
-  t.present = true;
-  const bool asym = spec.group == "asymmetric";
-  t.markdown = "| estimator | variable | ours mean | ours std | ours max | paper mean | paper std | paper max | ratio of means |" +
-               std::string(nominal ? " ours unperturbed mean |" : "") + "\n|---|---|---|---|---|---|---|---|---|" +
-               (nominal ? "---|" : "") + "\n";
-  t.csv = "estimator,variable,runs,mean,std,max,paper_mean,paper_std,paper_max\n";
-  t.json = "{";
-  bool first_e = true;
-  for (const std::string estimator : {"imu", "imu+deflection"}) {
-    const GroupRow* row = find_row(rows, estimator, spec.group);
-    if (!row) continue;
-    const std::string ekey = estimator_key(estimator);
-    const std::string block = spec.key + "." + ekey;
-    t.json += std::string(first_e ? "" : ", ") + quoted(ekey) + ": {";
-    first_e = false;
-    bool first_v = true;
-    for (const auto& var : variables(paper, block, asym)) {
-      const Metric m = metric_from_key(var);
-      const evaluation::Aggregate& a = row->rmse[static_cast<int>(m)];
-      const auto p = paper.triple(block + "." + var);
-      t.markdown += "| " + std::to_string(ekey.back() - '0') + " (" + estimator + ") | " + metric_label(m) + " | " +
-                    g3(a.mean) + " | " + g3(a.std) + " | " + g3(a.max) + " | " +
-                    (p ? g3((*p)[0]) + " | " + g3((*p)[1]) + " | " + g3((*p)[2]) + " | " + ratio(a.mean, (*p)[0])
-                       : std::string("- | - | - | -")) +
-                    " |";
-      if (nominal) {
-        const GroupRow* n = find_row(*nominal, estimator, spec.group);
-        t.markdown += " " + (n ? g3(n->rmse[static_cast<int>(m)].mean) : std::string("-")) + " |";
-      }
-      t.markdown += "\n";
-      t.csv += estimator + "," + var + "," + std::to_string(a.count) + "," + g17(a.mean) + "," + g17(a.std) + "," +
-               g17(a.max) + "," + (p ? g17((*p)[0]) + "," + g17((*p)[1]) + "," + g17((*p)[2]) : std::string(",,")) + "\n";
-      t.json += std::string(first_v ? "" : ", ") + quoted(var) + ": " + json_triple(a);
-      first_v = false;
-    }
-    t.json += "}";
-  }
-  t.json += "}";
-  t.runs_csv = runs_csv(runs, relative);
-  return t;
+/// Tables 10-13 with the per-run errors behind them.
+ReportTable rmse_report_table(const GroupTableSpec& spec, const std::vector<EvaluatedRun>& runs,
+                              const std::vector<GroupRow>& rows, const std::vector<GroupRow>* nominal,
+                              const io::PaperTables& paper, bool relative) {
+  return rendered(rmse_table(spec, rows, nominal, paper), runs_csv(runs, relative));
 }
 
 /// Records in report->missing the reference runs of `refs` without an estimate file in
@@ -319,71 +197,10 @@ std::size_t missing_under(const Report& report, const fs::path& dir) {
 
 // ---- Tables 14-16 --------------------------------------------------------------------------
 
-struct NoiseTableSpec {
-  std::string key, title, estimator, kind;  // kind: "imu" or "deflection"
-};
-
-ReportTable noise_table(const NoiseTableSpec& spec, const std::vector<std::vector<GroupRow>>& columns,
-                        const std::vector<std::string>& column_names, const io::PaperTables& paper) {
-  ReportTable t;
-  t.key = spec.key;
-  t.title = spec.title;
-  t.present = true;
-  t.markdown = "| group | variable |";
-  std::string rule = "|---|---|";
-  for (const auto& c : column_names) {
-    t.markdown += " ours " + c + " |";
-    rule += "---|";
-  }
-  for (const auto& c : column_names) {
-    t.markdown += " paper " + c + " |";
-    rule += "---|";
-  }
-  t.markdown += "\n" + rule + "\n";
-  t.csv = "group,variable";
-  for (const auto& c : column_names) t.csv += ",ours_" + c;
-  for (const auto& c : column_names) t.csv += ",paper_" + c;
-  t.csv += "\n";
-  t.json = "{";
-  bool first_g = true;
-  for (const std::string group : {"symmetric", "asymmetric"}) {
-    const std::string block = spec.key + "." + group;
-    t.json += std::string(first_g ? "" : ", ") + quoted(group) + ": {";
-    first_g = false;
-    bool first_v = true;
-    for (const auto& var : variables(paper, block, group == "asymmetric")) {
-      const int m = static_cast<int>(metric_from_key(var));
-      const auto p = paper.numbers(block + "." + var);
-      t.markdown += "| " + group + " | " + metric_label(static_cast<Metric>(m)) + " |";
-      t.csv += group + "," + var;
-      t.json += std::string(first_v ? "" : ", ") + quoted(var) + ": [";
-      first_v = false;
-      for (std::size_t c = 0; c < columns.size(); ++c) {
-        const GroupRow* row = find_row(columns[c], spec.estimator, group);
-        const double v = row && row->rmse[m].count ? row->rmse[m].mean : NAN;
-        t.markdown += " " + g3(v) + " |";
-        t.csv += "," + g17(v);
-        t.json += std::string(c ? ", " : "") + g17(v);
-      }
-      t.json += "]";
-      for (std::size_t c = 0; c < column_names.size(); ++c) {
-        const double v = p && c < p->size() ? (*p)[c] : NAN;
-        t.markdown += " " + g3(v) + " |";
-        t.csv += "," + g17(v);
-      }
-      t.markdown += "\n";
-      t.csv += "\n";
-    }
-    t.json += "}";
-  }
-  t.json += "}";
-  return t;
-}
-
 // ---- tuning sensitivity --------------------------------------------------------------------
 
-ReportTable tuning_table(const ReportOptions& o, ReferenceSet& refs, Report* counts, std::ostream* log) {
-  const std::string key = "tuning_sensitivity";
+ReportTable tuning_report_table(const ReportOptions& o, ReferenceSet& refs, Report* counts, std::ostream* log) {
+  const std::string key = kTuningKey;
   const std::string title = "Tuning sensitivity (paper section 5.3, Figs. 16-18): mean RMSE per setting";
   const fs::path dir = fs::path(o.results_dir) / "tuning";
   if (!fs::is_directory(dir)) return missing_table(key, title, "not run: no " + dir.string());
@@ -403,39 +220,13 @@ ReportTable tuning_table(const ReportOptions& o, ReferenceSet& refs, Report* cou
     return std::make_pair(name, 0.0);
   };
   std::sort(settings.begin(), settings.end(), [&](const fs::path& a, const fs::path& b) { return split(a) < split(b); });
-  ReportTable t;
-  t.key = key;
-  t.title = title;
-  t.markdown = "| setting | estimator | group | pitch | deflection | contact height | loaded radius |\n|---|---|---|---|---|---|---|\n";
-  t.csv = "setting,estimator,group,runs,pitch,roll,suspension_deflection,contact_point_height,loaded_radius\n";
-  t.json = "[";
-  bool first = true;
+  std::vector<std::pair<std::string, std::vector<GroupRow>>> rows;
   for (const auto& s : settings) {
     const auto runs = evaluate_folder(s, refs, counts, log);
-    if (runs.empty()) continue;
-    t.present = true;
-    for (const auto& row : group_runs(runs, "symmetry")) {
-      auto mean = [&](Metric m) { return row.rmse[static_cast<int>(m)].mean; };
-      const std::string label = s.filename().string();
-      t.markdown += "| " + label + " | " + row.estimator + " | " + row.group + " | " + g3(mean(Metric::kPitch)) + " | " +
-                    g3(mean(Metric::kSuspensionDeflection)) + " | " + g3(mean(Metric::kContactPointHeight)) + " | " +
-                    g3(mean(Metric::kLoadedRadius)) + " |\n";
-      t.csv += label + "," + row.estimator + "," + row.group + "," + std::to_string(row.runs) + "," +
-               g17(mean(Metric::kPitch)) + "," + g17(mean(Metric::kRoll)) + "," +
-               g17(mean(Metric::kSuspensionDeflection)) + "," + g17(mean(Metric::kContactPointHeight)) + "," +
-               g17(mean(Metric::kLoadedRadius)) + "\n";
-      t.json += std::string(first ? "" : ", ") + "{\"setting\": " + quoted(label) + ", \"estimator\": " +
-                quoted(row.estimator) + ", \"group\": " + quoted(row.group) + ", \"runs\": " +
-                std::to_string(row.runs) + ", \"pitch\": " + g17(mean(Metric::kPitch)) + ", \"roll\": " +
-                g17(mean(Metric::kRoll)) + ", \"suspension_deflection\": " + g17(mean(Metric::kSuspensionDeflection)) +
-                ", \"contact_point_height\": " + g17(mean(Metric::kContactPointHeight)) +
-                ", \"loaded_radius\": " + g17(mean(Metric::kLoadedRadius)) + "}";
-      first = false;
-    }
+    if (!runs.empty()) rows.emplace_back(s.filename().string(), group_runs(runs, "symmetry"));
   }
-  t.json += "]";
-  if (!t.present) return missing_table(key, title, "not run: no estimate files under " + dir.string());
-  return t;
+  if (rows.empty()) return missing_table(key, title, "not run: no estimate files under " + dir.string());
+  return rendered(tuning_table(rows, title));
 }
 
 std::vector<std::pair<std::string, double>> read_timing(const std::string& path) {
@@ -460,49 +251,10 @@ std::vector<std::pair<std::string, double>> read_timing(const std::string& path)
 
 // ---- consistency ---------------------------------------------------------------------------
 
-const char* kConsistencyKey = "consistency";
-
-/// "23/24 (96 %)"
-std::string fraction_text(double fraction, std::size_t runs) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.0f/%zu (%.0f %%)", fraction * static_cast<double>(runs), runs, 100 * fraction);
-  return b;
-}
-
-std::string summary_json(const ConsistencySummary& s) {
-  if (s.runs == 0) return "null";
-  return "{\"runs\": " + std::to_string(s.runs) + ", \"expected\": " + g17(s.expected) +
-         ", \"fraction_within_factor_two\": " + g17(s.fraction_within_factor_two) +
-         ", \"fraction_in_chi2_band\": " + g17(s.fraction_in_chi_square_band) + ", \"ratio_median\": " +
-         g17(s.ratio_median) + ", \"ratio_max\": " + g17(s.ratio_max) + ", \"band_low_min\": " + g17(s.band_low_min) +
-         ", \"band_high_max\": " + g17(s.band_high_max) + "}";
-}
-
-/// The markdown cells of one statistic: median and max of mean / d, the two fractions, the band.
-std::string summary_cells(const ConsistencySummary& s) {
-  if (s.runs == 0) return " n/a | n/a | n/a | n/a | n/a |";
-  return " " + g3(s.ratio_median) + " | " + g3(s.ratio_max) + " | " + fraction_text(s.fraction_within_factor_two, s.runs) +
-         " | " + fraction_text(s.fraction_in_chi_square_band, s.runs) + " | " + g3(s.band_low_min) + "-" +
-         g3(s.band_high_max) + " |";
-}
-
-std::string summary_csv(const ConsistencySummary& s) {
-  if (s.runs == 0) return ",0,,,,,,,";
-  return "," + std::to_string(s.runs) + "," + g17(s.expected) + "," + g17(s.fraction_within_factor_two) + "," +
-         g17(s.fraction_in_chi_square_band) + "," + g17(s.ratio_median) + "," + g17(s.ratio_max) + "," +
-         g17(s.band_low_min) + "," + g17(s.band_high_max);
-}
-
-std::string run_stat_csv(const std::optional<NormalisedErrorMean>& e) {
-  if (!e) return ",,,,,,,";  // the 7 columns of one statistic
-  return "," + g17(e->mean) + "," + g17(e->expected) + "," + g17(e->ratio()) + "," + g17(e->band_low()) + "," +
-         g17(e->band_high()) + "," + (e->within_factor_two() ? "1" : "0") + (e->in_chi_square_band() ? ",1" : ",0");
-}
-
 /// The consistency table of the full estimate files among `runs` (those written with
 /// --states-only have no /innovation and are skipped): mean NIS (and NEES) per run against its
 /// chi-square 95 % band and the issue's [d/2, 2 d], per estimator and symmetric / asymmetric / all.
-ReportTable consistency_table(const std::vector<EvaluatedRun>& runs, const fs::path& dir) {
+ReportTable consistency_report_table(const std::vector<EvaluatedRun>& runs, const fs::path& dir) {
   const std::string title = "Consistency: mean NIS and NEES per run against the chi-square 95 % band";
   std::vector<ConsistencyRun> stats;
   for (const auto& r : runs)
@@ -510,53 +262,14 @@ ReportTable consistency_table(const std::vector<EvaluatedRun>& runs, const fs::p
   if (stats.empty())
     return missing_table(kConsistencyKey, title,
                          "not run: no full estimate files (with /innovation; not --states-only) under " + dir.string());
-  const std::vector<ConsistencyRow> rows = summarise_consistency(stats);
-  ReportTable t;
-  t.key = kConsistencyKey;
-  t.title = title + ", " + dir.string();
-  t.present = true;
-  t.markdown =
+  const std::string note =
       "Per run: the mean NIS over its K measurement updates (expected value d = m, its measurement rows) and, where "
       "the file has it, the mean NEES of the 30-state error (d = 30); their ratio to d; and the two-sided chi-square "
       "95 % band of the mean, [chi2_0.025(K d) / K, chi2_0.975(K d) / K] (the band columns: the widest among the "
       "runs, as a ratio to d). Target (issue 11): the mean within [d/2, 2 d] on at least 90 % of the runs of each "
-      "estimator. Files written with --states-only hold no innovations and are not in this table.\n\n"
-      "| estimator | group | runs | m | NIS/m median | NIS/m max | NIS in [m/2, 2m] | NIS in chi2 95 % band | chi2 band / m |"
-      " NEES/30 median | NEES/30 max | NEES in [15, 60] | NEES in chi2 95 % band | chi2 band / 30 |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  t.csv = "estimator,group,runs,nis_runs,nis_expected,nis_fraction_within_factor_two,nis_fraction_in_chi2_band,"
-          "nis_ratio_median,nis_ratio_max,nis_band_low_min,nis_band_high_max,nees_runs,nees_expected,"
-          "nees_fraction_within_factor_two,nees_fraction_in_chi2_band,nees_ratio_median,nees_ratio_max,"
-          "nees_band_low_min,nees_band_high_max\n";
-  t.json = "{";
-  bool first_e = true;
-  for (const std::string estimator : {"imu", "imu+deflection"}) {
-    const char* ekey = estimator_key(estimator);
-    bool first_g = true;
-    for (const std::string group : {"symmetric", "asymmetric", "all"}) {
-      const ConsistencyRow* row = nullptr;
-      for (const auto& r : rows)
-        if (r.estimator == estimator && r.group == group) row = &r;
-      if (!row) continue;
-      t.markdown += "| " + std::string(1, std::string(ekey).back()) + " (" + estimator + ") | " + group + " | " +
-                    std::to_string(row->runs) + " | " + g3(row->nis.expected) + " |" + summary_cells(row->nis) +
-                    summary_cells(row->nees) + "\n";
-      t.csv += estimator + "," + group + "," + std::to_string(row->runs) + summary_csv(row->nis) + summary_csv(row->nees) + "\n";
-      if (first_g) t.json += std::string(first_e ? "" : ", ") + quoted(ekey) + ": {";
-      t.json += std::string(first_g ? "" : ", ") + quoted(group) + ": {\"runs\": " + std::to_string(row->runs) +
-                ", \"nis\": " + summary_json(row->nis) + ", \"nees\": " + summary_json(row->nees) + "}";
-      first_g = first_e = false;
-    }
-    if (!first_g) t.json += "}";
-  }
-  t.json += "}";
-  t.runs_csv = "id,estimator,group,updates,mean_nis,nis_expected,nis_ratio,nis_band_low,nis_band_high,"
-               "nis_within_factor_two,nis_in_chi2_band,mean_nees,nees_expected,nees_ratio,nees_band_low,nees_band_high,"
-               "nees_within_factor_two,nees_in_chi2_band\n";
-  for (const auto& r : stats)
-    t.runs_csv += r.id + "," + r.estimator + "," + r.group + "," + std::to_string(r.stats.nis.updates) +
-                  run_stat_csv(r.stats.nis) + run_stat_csv(r.stats.nees) + "\n";
-  return t;
+      "estimator. Files written with --states-only hold no innovations and are not in this table.\n\n";
+  return rendered(pipeline::consistency_table(summarise_consistency(stats), title + ", " + dir.string()),
+                  consistency_runs_table(stats).csv(), note);
 }
 
 // ---- one estimator variant: Tables 10-16, the consistency table, the extra perturbed sets ----
@@ -572,9 +285,6 @@ int perturbed_set_index(const std::string& name) {
 /// The paper's perturbation tables pool its 5 sets; the others (p6-p25) are pooled apart.
 constexpr int kPaperPerturbedSets = 5;
 const std::vector<std::string> kBothEstimators = {"imu", "imu+deflection"};
-
-const GroupTableSpec kTable10{"table10_rmse_symmetric", "Table 10: RMSE, symmetric runs (mean / std / max over runs)", "symmetric"};
-const GroupTableSpec kTable11{"table11_rmse_asymmetric", "Table 11: RMSE, asymmetric runs (mean / std / max over runs)", "asymmetric"};
 
 /// "p6-p25" for the consecutive sets p6, p7, ..., p25, else the names joined by ", ".
 std::string set_range(const std::vector<fs::path>& sets) {
@@ -601,7 +311,7 @@ std::vector<ReportTable> perturbation_tables(const std::vector<EvaluatedRun>& pe
   std::vector<ReportTable> out;
   for (const auto& spec : {t12, t13})
     out.push_back(perturbed.empty() ? missing_table(spec.key, spec.title, why_missing)
-                                    : rmse_table(spec, perturbed, rows, &nominal_rows, paper, true));
+                                    : rmse_report_table(spec, perturbed, rows, &nominal_rows, paper, true));
   return out;
 }
 
@@ -619,7 +329,7 @@ VariantTables variant_tables(const fs::path& root, ReferenceSet& refs, const io:
   const std::vector<GroupRow> baseline_rows = group_runs(baseline, "symmetry");
   for (const auto& spec : {kTable10, kTable11})
     v.tables.push_back(baseline.empty() ? missing_table(spec.key, spec.title, "not run: no estimate files under " + bdir.string())
-                                        : rmse_table(spec, baseline, baseline_rows, nullptr, paper, false));
+                                        : rmse_report_table(spec, baseline, baseline_rows, nullptr, paper, false));
 
   // Tables 12-13: perturbed models, relative RMSE, the paper's 5 sets pooled; beside it the
   // unperturbed model's relative RMSE. The further sets are pooled apart (v.extra_sets).
@@ -685,7 +395,7 @@ VariantTables variant_tables(const fs::path& root, ReferenceSet& refs, const io:
       const std::size_t missing = missing_under(*report, s);
       total_missing += missing;
       x.markdown += "| " + s.filename().string() + " | " + std::to_string(files) + " | " + std::to_string(missing) + " |\n";
-      x.json += std::string(i ? ", " : "") + "{\"set\": " + quoted(s.filename().string()) + ", \"estimates\": " +
+      x.json += std::string(i ? ", " : "") + "{\"set\": " + json_quoted(s.filename().string()) + ", \"estimates\": " +
                 std::to_string(files) + ", \"runs_without_estimate\": " + std::to_string(missing) + "}";
     }
     x.markdown += "| all | | " + std::to_string(total_missing) + " |\n";
@@ -709,7 +419,7 @@ VariantTables variant_tables(const fs::path& root, ReferenceSet& refs, const io:
             spec.kind == "imu" ? kBothEstimators : std::vector<std::string>{"imu+deflection"};
         noise_rows[dir.string()] = group_runs(evaluate_folder(dir, refs, report, log, expected), "symmetry");
       }
-      if (!find_row(noise_rows[dir.string()], spec.estimator, "symmetric")) missing.push_back(dir.string());
+      if (!find_group_row(noise_rows[dir.string()], spec.estimator, "symmetric")) missing.push_back(dir.string());
       columns.push_back(noise_rows[dir.string()]);
     }
     if (baseline.empty()) missing.push_back(bdir.string());
@@ -718,10 +428,10 @@ VariantTables variant_tables(const fs::path& root, ReferenceSet& refs, const io:
       for (const auto& m : missing) why += " " + m;
       v.tables.push_back(missing_table(spec.key, spec.title, why));
     } else {
-      v.tables.push_back(noise_table(spec, columns, {"baseline", "0.5", "0.25"}, paper));
+      v.tables.push_back(rendered(noise_table(spec, columns, {"baseline", "0.5", "0.25"}, paper)));
     }
   }
-  v.tables.push_back(consistency_table(baseline, bdir));
+  v.tables.push_back(consistency_report_table(baseline, bdir));
   return v;
 }
 
@@ -742,8 +452,8 @@ ReportSection tangential_section(const fs::path& dir, ReferenceSet* refs, const 
     return s;
   }
   const auto rows = group_runs(runs, "symmetry");
-  for (const auto& spec : {kTable10, kTable11}) s.tables.push_back(rmse_table(spec, runs, rows, nullptr, paper, false));
-  s.tables.push_back(consistency_table(runs, dir));
+  for (const auto& spec : {kTable10, kTable11}) s.tables.push_back(rmse_report_table(spec, runs, rows, nullptr, paper, false));
+  s.tables.push_back(consistency_report_table(runs, dir));
   return s;
 }
 
@@ -839,11 +549,11 @@ Report build_report(const ReportOptions& o, std::ostream* log) {
   report.timing = read_timing(o.timing_path);
   const fs::path results(o.results_dir);
 
-  report.tables.push_back(table6(o, paper, refs, &report.runs));
+  report.tables.push_back(openloop_report_table(o, paper, refs, &report.runs));
   for (auto& t : tables8_9(o, paper)) report.tables.push_back(std::move(t));
   VariantTables standard = variant_tables(results, refs, paper, &report, log);
   for (auto& t : standard.tables) report.tables.push_back(std::move(t));
-  report.tables.push_back(tuning_table(o, refs, &report, log));
+  report.tables.push_back(tuning_report_table(o, refs, &report, log));
   report.sections.push_back(std::move(standard.extra_sets));
   report.sections.push_back(tangential_section(results / "tangential" / "baseline",
                                                tangential_refs ? &*tangential_refs : nullptr, o.tangential_reference_dir,
@@ -872,16 +582,6 @@ Report build_report(const ReportOptions& o, std::ostream* log) {
 }
 
 namespace {
-
-/// `text` for a Markdown table cell: '|' escaped (an error message may hold "max |P|").
-std::string markdown_cell(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '|') out += '\\';
-    out += c;
-  }
-  return out;
-}
 
 /// Why run `id` of folder `dir` has no estimate ("" if no log tells).
 std::string reason_of(const Report& report, const std::string& dir, const std::string& id) {
@@ -916,20 +616,20 @@ std::vector<std::string> block_members(const std::vector<ReportTable>& tables, c
   std::string not_run;
   for (const auto& t : tables) {
     if (t.present)
-      members.push_back(quoted(t.key) + ": " + t.json);
+      members.push_back(json_quoted(t.key) + ": " + t.json);
     else
-      not_run += std::string(not_run.empty() ? "" : ", ") + quoted(t.key) + ": " + quoted(t.missing);
+      not_run += std::string(not_run.empty() ? "" : ", ") + json_quoted(t.key) + ": " + json_quoted(t.missing);
   }
   if (!own.empty()) members.push_back(own);
   for (const auto& s : sections) {
     if (!s.present()) {
-      not_run += std::string(not_run.empty() ? "" : ", ") + quoted(s.key) + ": " + quoted(s.missing);
+      not_run += std::string(not_run.empty() ? "" : ", ") + json_quoted(s.key) + ": " + json_quoted(s.missing);
       continue;
     }
     std::string body = "{\n";
     const auto inner = block_members(s.tables, s.sections, s.json, indent + "  ");
     for (std::size_t i = 0; i < inner.size(); ++i) body += indent + "  " + inner[i] + (i + 1 < inner.size() ? ",\n" : "\n");
-    members.push_back(quoted(s.key) + ": " + body + indent + "}");
+    members.push_back(json_quoted(s.key) + ": " + body + indent + "}");
   }
   members.push_back("\"not_run\": {" + not_run + "}");
   return members;
@@ -962,29 +662,29 @@ std::string Report::markdown() const {
   if (missing.empty()) {
     out += "None: every folder read holds an estimate of every reference run.\n\n";
   } else {
-    out += std::to_string(missing_total()) + " in all.\n\n| folder | runs | scenario ids (why, where the logs tell) |\n|---|---|---|\n";
+    // The table escapes the '|' an error message may hold ("max |P|").
+    evaluation::Table t("missing", "Runs without an estimate",
+                        {{"folder", ""}, {"runs", ""}, {"scenario ids (why, where the logs tell)", ""}});
     for (const auto& [dir, ids] : missing) {
       std::string list;
       for (std::size_t i = 0; i < ids.size(); ++i) {
         list += (i ? ", " : "") + ids[i];
-        if (const std::string why = reason_of(*this, dir, ids[i]); !why.empty()) list += " (" + markdown_cell(why) + ")";
+        if (const std::string why = reason_of(*this, dir, ids[i]); !why.empty()) list += " (" + why + ")";
       }
-      out += "| " + dir + " | " + std::to_string(ids.size()) + " | " + list + " |\n";
+      t.add_row({evaluation::Cell::text(dir), evaluation::Cell::count(ids.size()), evaluation::Cell::text(list)});
     }
-    out += "\n";
+    out += std::to_string(missing_total()) + " in all.\n\n" + t.markdown() + "\n";
   }
   if (!timing.empty()) {
-    out += "## Wall time of each stage\n\n| stage | seconds |\n|---|---|\n";
+    evaluation::Table t("timing", "Wall time of each stage", {{"stage", ""}, {"seconds", ""}});
+    auto seconds = [](double s) { return evaluation::Cell::text(format_number(s, 1, evaluation::Notation::kFixed)); };
     double total = 0;
     for (const auto& [name, s] : timing) {
-      char b[32];
-      std::snprintf(b, sizeof b, "%.1f", s);
-      out += "| " + name + " | " + b + " |\n";
+      t.add_row({evaluation::Cell::text(name), seconds(s)});
       total += s;
     }
-    char b[32];
-    std::snprintf(b, sizeof b, "%.1f", total);
-    out += std::string("| total | ") + b + " |\n";
+    t.add_row({evaluation::Cell::text("total"), seconds(total)});
+    out += "## Wall time of each stage\n\n" + t.markdown();
   }
   return out;
 }
@@ -994,7 +694,7 @@ std::string Report::json() const {
   std::string runs_list = "\"runs\": [";
   bool first = true;
   for (const auto& [dir, n] : runs) {
-    runs_list += std::string(first ? "" : ", ") + "{\"folder\": " + quoted(dir) + ", \"estimates\": " + std::to_string(n) + "}";
+    runs_list += std::string(first ? "" : ", ") + "{\"folder\": " + json_quoted(dir) + ", \"estimates\": " + std::to_string(n) + "}";
     first = false;
   }
   members.push_back(runs_list + "]");
@@ -1003,13 +703,13 @@ std::string Report::json() const {
   std::string missing_list = "\"missing\": [";
   first = true;
   for (const auto& [dir, ids] : missing) {
-    missing_list += std::string(first ? "" : ", ") + "{\"folder\": " + quoted(dir) + ", \"count\": " +
+    missing_list += std::string(first ? "" : ", ") + "{\"folder\": " + json_quoted(dir) + ", \"count\": " +
                     std::to_string(ids.size()) + ", \"runs\": [";
     std::string why;
     for (std::size_t i = 0; i < ids.size(); ++i) {
-      missing_list += (i ? ", " : "") + quoted(ids[i]);
+      missing_list += (i ? ", " : "") + json_quoted(ids[i]);
       const std::string r = reason_of(*this, dir, ids[i]);
-      why += (i ? ", " : "") + (r.empty() ? std::string("null") : quoted(r));
+      why += (i ? ", " : "") + (r.empty() ? std::string("null") : json_quoted(r));
     }
     missing_list += "], \"why\": [" + why + "]}";
     first = false;
@@ -1019,7 +719,7 @@ std::string Report::json() const {
   std::string timing_block = "\"timing\": {";
   first = true;
   for (const auto& [name, s] : timing) {
-    timing_block += std::string(first ? "" : ", ") + quoted(name) + ": " + g17(s);
+    timing_block += std::string(first ? "" : ", ") + json_quoted(name) + ": " + evaluation::JsonValue::number(s).render();
     first = false;
   }
   members.push_back(timing_block + "}");

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "evaluation/metrics.h"
+#include "evaluation/table.h"
 #include "io/hdf5_file.h"
 
 namespace ridesense::pipeline {
@@ -13,11 +14,7 @@ namespace {
 using estimation::Component;
 using reduced::StateIndex;
 
-std::string format_double(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
+std::string format_double(double v) { return evaluation::format_number(v, evaluation::kExactDigits); }
 
 }  // namespace
 

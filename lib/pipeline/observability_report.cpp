@@ -12,8 +12,10 @@
 #include <thread>
 
 #include "io/reference_file.h"
+#include "evaluation/table.h"
 #include "io/text_file.h"
 #include "pipeline/estimation.h"
+#include "pipeline/tables.h"
 
 namespace ridesense::pipeline {
 namespace {
@@ -97,21 +99,13 @@ StateVec dataset_spread(const std::vector<SampledRun>& runs) {
   return spread.cwiseMax(kDatasetScaleFloor * estimation::physical_state_scale());
 }
 
-std::string tol_text(double t) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", t);
-  return b;
-}
-std::string sci(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1e", v);
-  return b;
-}
-std::string full(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
+using evaluation::format_number;
+using evaluation::Notation;
+
+/// A tolerance or a stride as the flags take it ("1e-08", "50").
+std::string tol_text(double t) { return format_number(t, 6); }
+std::string sci(double v) { return format_number(v, 1, Notation::kExponent); }
+std::string full(double v) { return format_number(v, evaluation::kExactDigits); }
 
 std::string paper_text(const io::PaperTables& paper, const SetObservability& s) {
   if (s.paper_key.empty()) return "30 (text)";  // section 4.2: the estimators are always observable
@@ -333,6 +327,91 @@ ObservabilityReport run_observability_analysis(const reduced::ReducedModel& mode
   return report;
 }
 
+namespace {
+
+using evaluation::Cell;
+
+/// A range as two CSV cells (min, max), nothing when empty.
+void range_cells(const RankRange& r, std::vector<Cell>* cells) {
+  cells->push_back(r.count ? Cell::count(static_cast<std::size_t>(r.min)) : Cell::nothing());
+  cells->push_back(r.count ? Cell::count(static_cast<std::size_t>(r.max)) : Cell::nothing());
+}
+
+/// The ranks of every set: ranks.md's first table (the Markdown columns) and ranks.csv (the CSV
+/// columns, read back by `evaluate report` for Tables 8-9).
+evaluation::Table ranks_table(const ObservabilityReport& report, const io::PaperTables& paper) {
+  const ObservabilityOptions& o = report.options;
+  std::vector<evaluation::Column> columns = {
+      {"set", "set"},     {"", "paper_key"},         {"paper", "paper"},    {"ours", ""},
+      {"", "min"},        {"", "max"},               {"at rest", ""},       {"", "rest_min"},
+      {"", "rest_max"},   {"moving, in contact", ""}, {"", "contact_min"},   {"", "contact_max"},
+      {"wheel airborne", ""}, {"", "airborne_min"},   {"", "airborne_max"},  {"static eq.", "static"}};
+  for (double t : report.tolerances)
+    for (const char* what : {"_min", "_max", "_rest_min", "_rest_max", "_static"})
+      columns.push_back({"", "tol_" + tol_text(t) + what});
+  if (o.cross_check) {
+    columns.push_back({"naive raw O", ""});
+    columns.push_back({"stacked scaled O", ""});
+  }
+  for (const char* name : {"naive_min", "naive_max", "stacked_min", "stacked_max"}) columns.push_back({"", name});
+  for (const evaluation::Column& c : std::vector<evaluation::Column>{{"smallest pivot", "smallest_pivot"},
+                                                                     {"largest rejected", "largest_rejected"},
+                                                                     {"close calls", ""},
+                                                                     {"", "close_calls"},
+                                                                     {"", "samples"}})
+    columns.push_back(c);
+  evaluation::Table t("observability_ranks", "Observability rank of O (eq. 60, n = 30), Tables 8-9", std::move(columns));
+  for (const SetObservability& s : report.sets) {
+    std::vector<Cell> cells = {Cell::text(s.set), Cell::text(s.paper_key), Cell::text(paper_text(paper, s)),
+                               Cell::text(s.all.text())};
+    range_cells(s.all, &cells);
+    cells.push_back(Cell::text(s.rest.text()));
+    range_cells(s.rest, &cells);
+    cells.push_back(Cell::text(s.contact.text()));
+    range_cells(s.contact, &cells);
+    cells.push_back(Cell::text(s.airborne.text()));
+    range_cells(s.airborne, &cells);
+    cells.push_back(Cell::number(s.static_rank));
+    for (std::size_t k = 0; k < report.tolerances.size(); ++k) {
+      range_cells(s.by_tolerance[k], &cells);
+      range_cells(s.rest_by_tolerance[k], &cells);
+      cells.push_back(Cell::number(s.static_by_tolerance[k]));
+    }
+    if (o.cross_check) {
+      cells.push_back(Cell::text(s.naive.text()));
+      cells.push_back(Cell::text(s.stacked.text()));
+    }
+    range_cells(s.naive, &cells);
+    range_cells(s.stacked, &cells);
+    cells.push_back(Cell::number(s.smallest_pivot).shown_as(sci(s.smallest_pivot)));
+    cells.push_back(Cell::number(s.largest_rejected).shown_as(sci(s.largest_rejected)));
+    const double percent = 100.0 * static_cast<double>(s.close_calls) / std::max(1L, s.all.count);
+    cells.push_back(Cell::text(format_number(percent, 1, Notation::kFixed) + " %"));
+    cells.push_back(Cell::number(static_cast<double>(s.close_calls)));
+    cells.push_back(Cell::number(static_cast<double>(s.all.count)));
+    t.add_row(std::move(cells));
+  }
+  return t;
+}
+
+/// ranks.md's second table: the rank at each tolerance of the sensitivity study.
+evaluation::Table sensitivity_table(const ObservabilityReport& report, const io::PaperTables& paper) {
+  std::vector<evaluation::Column> columns = {{"set", ""}, {"paper", ""}};
+  for (double t : report.tolerances)
+    columns.push_back({tol_text(t) + (t == report.options.tolerance ? " (default)" : ""), ""});
+  evaluation::Table table("observability_sensitivity", "Sensitivity to the tolerance", std::move(columns));
+  for (const SetObservability& s : report.sets) {
+    std::vector<Cell> cells = {Cell::text(s.set), Cell::text(paper_text(paper, s))};
+    for (std::size_t t = 0; t < report.tolerances.size(); ++t)
+      cells.push_back(Cell::text(s.by_tolerance[t].text() + " (" + s.rest_by_tolerance[t].text() + "; " +
+                                 std::to_string(s.static_by_tolerance[t]) + ")"));
+    table.add_row(std::move(cells));
+  }
+  return table;
+}
+
+}  // namespace
+
 std::string format_observability_report(const ObservabilityReport& report,
                                         const io::PaperTables& paper) {
   const ObservabilityOptions& o = report.options;
@@ -344,36 +423,11 @@ std::string format_observability_report(const ObservabilityReport& report,
                     " with a wheel airborne)\nscaled orthogonal staircase on F = (A - I)/dt, "
                     "relative tolerance " + tol_text(o.tolerance) + ", scale " +
                     (o.dataset_scale ? "dataset spread" : "physical") + "\n\n";
-  out += "| set | paper | ours | at rest | moving, in contact | wheel airborne | static eq. |";
-  if (o.cross_check) out += " naive raw O | stacked scaled O |";
-  out += " smallest pivot | largest rejected | close calls |\n|---|---|---|---|---|---|---|";
-  if (o.cross_check) out += "---|---|";
-  out += "---|---|---|\n";
-  for (const SetObservability& s : report.sets) {
-    out += "| " + s.set + " | " + paper_text(paper, s) + " | " + s.all.text() + " | " +
-           s.rest.text() + " | " + s.contact.text() + " | " + s.airborne.text() + " | " +
-           std::to_string(s.static_rank) + " |";
-    if (o.cross_check) out += " " + s.naive.text() + " | " + s.stacked.text() + " |";
-    char percent[32];
-    std::snprintf(percent, sizeof percent, "%.1f %%",
-                  100.0 * static_cast<double>(s.close_calls) / std::max(1L, s.all.count));
-    out += " " + sci(s.smallest_pivot) + " | " + sci(s.largest_rejected) + " | " + percent + " |\n";
-  }
+  out += ranks_table(report, paper).markdown();
   out += "\n(close calls: states with a staircase decision within a factor " +
          tol_text(kMarginFactor) + " of the tolerance)\n";
-  out += "\nSensitivity to the tolerance: all states (at rest; static equilibrium)\n\n| set | paper |";
-  for (double t : report.tolerances)
-    out += " " + tol_text(t) + (t == o.tolerance ? " (default)" : "") + " |";
-  out += "\n|---|---|";
-  for (std::size_t t = 0; t < report.tolerances.size(); ++t) out += "---|";
-  out += "\n";
-  for (const SetObservability& s : report.sets) {
-    out += "| " + s.set + " | " + paper_text(paper, s) + " |";
-    for (std::size_t t = 0; t < report.tolerances.size(); ++t)
-      out += " " + s.by_tolerance[t].text() + " (" + s.rest_by_tolerance[t].text() + "; " +
-             std::to_string(s.static_by_tolerance[t]) + ") |";
-    out += "\n";
-  }
+  out += "\nSensitivity to the tolerance: all states (at rest; static equilibrium)\n\n";
+  out += sensitivity_table(report, paper).markdown();
   return out;
 }
 
@@ -386,42 +440,14 @@ void write_observability_report(const ObservabilityReport& report, const io::Pap
     io::write_file_atomically((dir / name).string(), text, "observability report");
   };
   write("ranks.md", format_observability_report(report, paper));
-
-  std::string csv =
-      "set,paper_key,paper,min,max,rest_min,rest_max,contact_min,contact_max,airborne_min,"
-      "airborne_max,static";
-  for (double t : report.tolerances)
-    csv += ",tol_" + tol_text(t) + "_min,tol_" + tol_text(t) + "_max,tol_" + tol_text(t) +
-           "_rest_min,tol_" + tol_text(t) + "_rest_max,tol_" + tol_text(t) + "_static";
-  csv += ",naive_min,naive_max,stacked_min,stacked_max,smallest_pivot,largest_rejected,close_calls,"
-         "samples\n";
-  auto range_csv = [](const RankRange& r) {
-    return r.count ? std::to_string(r.min) + "," + std::to_string(r.max) : std::string(",");
-  };
-  for (const SetObservability& s : report.sets) {
-    csv += s.set + "," + s.paper_key + "," + paper_text(paper, s) + "," + range_csv(s.all) + "," +
-           range_csv(s.rest) + "," + range_csv(s.contact) + "," + range_csv(s.airborne) + "," +
-           std::to_string(s.static_rank);
-    for (std::size_t t = 0; t < report.tolerances.size(); ++t)
-      csv += "," + range_csv(s.by_tolerance[t]) + "," + range_csv(s.rest_by_tolerance[t]) + "," +
-             std::to_string(s.static_by_tolerance[t]);
-    csv += "," + range_csv(s.naive) + "," + range_csv(s.stacked) + "," + full(s.smallest_pivot) +
-           "," + full(s.largest_rejected) + "," + std::to_string(s.close_calls) + "," +
-           std::to_string(s.all.count) + "\n";
-  }
-  write("ranks.csv", csv);
-
-  // JSON keyed like configs/paper_tables.yaml, then the details.
+  write("ranks.csv", ranks_table(report, paper).csv());
+  // JSON keyed like configs/paper_tables.yaml (the tables of `evaluate report`), then the details.
   std::string json = "{\n";
   for (const char* table : {"table8_observability_rank", "table9_observability_rank"}) {
-    json += std::string("  \"") + table + "\": {";
-    bool first = true;
-    for (const SetObservability& s : report.sets) {
-      if (s.paper_key.rfind(table, 0) != 0) continue;
-      json += std::string(first ? "" : ",") + "\n    \"" + s.set + "\": \"" + s.all.text() + "\"";
-      first = false;
-    }
-    json += "\n  },\n";
+    std::vector<RankRow> rows;
+    for (const SetObservability& s : report.sets)
+      if (s.paper_key.rfind(table, 0) == 0) rows.push_back({s.set, s.all.text(), paper_text(paper, s)});
+    json += "  " + evaluation::json_quoted(table) + ": " + rank_table(table, table, rows).json() + ",\n";
   }
   json += "  \"tolerance\": " + full(o.tolerance) + ",\n  \"tolerances\": [";
   for (std::size_t t = 0; t < report.tolerances.size(); ++t)
@@ -461,16 +487,21 @@ void write_observability_report(const ObservabilityReport& report, const io::Pap
   json += "\n  ]\n}\n";
   write("ranks.json", json);
 
-  std::string runs = "scenario,samples,rest_samples,airborne_samples";
-  for (const SetObservability& s : report.sets) runs += "," + s.set + "_min," + s.set + "_max";
-  runs += "\n";
-  for (const RunObservability& r : report.runs) {
-    runs += r.id + "," + std::to_string(r.samples) + "," + std::to_string(r.rest_samples) + "," +
-            std::to_string(r.airborne_samples);
-    for (const RankRange& rr : r.sets) runs += "," + range_csv(rr);
-    runs += "\n";
+  std::vector<evaluation::Column> run_columns = {{"", "scenario"}, {"", "samples"}, {"", "rest_samples"},
+                                                 {"", "airborne_samples"}};
+  for (const SetObservability& s : report.sets) {
+    run_columns.push_back({"", s.set + "_min"});
+    run_columns.push_back({"", s.set + "_max"});
   }
-  write("runs.csv", runs);
+  evaluation::Table runs("observability_runs", "Observability rank per run", std::move(run_columns));
+  for (const RunObservability& r : report.runs) {
+    std::vector<Cell> cells = {Cell::text(r.id), Cell::number(static_cast<double>(r.samples)),
+                               Cell::number(static_cast<double>(r.rest_samples)),
+                               Cell::number(static_cast<double>(r.airborne_samples))};
+    for (const RankRange& rr : r.sets) range_cells(rr, &cells);
+    runs.add_row(std::move(cells));
+  }
+  write("runs.csv", runs.csv());
 }
 
 }  // namespace ridesense::pipeline

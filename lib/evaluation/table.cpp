@@ -88,29 +88,46 @@ std::string json_number(double v) { return format_number(v, kExactDigits, Notati
 
 }  // namespace
 
+JsonValue::JsonValue(Kind kind) : kind_(kind) {}
+
 JsonValue JsonValue::number(double v) {
-  JsonValue j = numbers({v});
-  j.kind_ = Kind::kNumber;
+  JsonValue j(Kind::kNumber);
+  j.numbers_ = {v};
   return j;
 }
 
 JsonValue JsonValue::numbers(std::vector<double> v) {
-  JsonValue j;
-  j.kind_ = Kind::kNumbers;
+  JsonValue j(Kind::kNumbers);
   j.numbers_ = std::move(v);
   return j;
 }
 
-JsonValue JsonValue::text(std::string s) {
-  JsonValue j;
-  j.kind_ = Kind::kText;
+JsonValue JsonValue::text(std::string s) { return with_text(Kind::kText, std::move(s)); }
+
+JsonValue JsonValue::rendered(std::string json) { return with_text(Kind::kRendered, std::move(json)); }
+
+JsonValue JsonValue::with_text(Kind kind, std::string s) {
+  JsonValue j(kind);
   j.text_ = std::move(s);
   return j;
 }
 
-JsonValue JsonValue::null() { return JsonValue(); }
+JsonValue JsonValue::null() { return JsonValue(Kind::kNull); }
 
-std::string JsonValue::render() const {
+JsonValue JsonValue::array(std::vector<JsonValue> values, bool expanded) {
+  JsonValue j(Kind::kArray);
+  j.values_ = std::move(values);
+  j.expanded_ = expanded;
+  return j;
+}
+
+JsonValue JsonValue::object(JsonObject object) {
+  JsonValue j(Kind::kObject);
+  j.object_ = std::make_shared<const JsonObject>(std::move(object));
+  return j;
+}
+
+std::string JsonValue::render(const std::string& indent) const {
   switch (kind_) {
     case Kind::kNumber: return json_number(numbers_.at(0));
     case Kind::kNumbers: {
@@ -120,45 +137,88 @@ std::string JsonValue::render() const {
     }
     case Kind::kText: return json_quoted(text_);
     case Kind::kNull: break;
+    case Kind::kArray: {
+      if (!expanded_ || values_.empty()) {
+        std::string out = "[";
+        for (std::size_t i = 0; i < values_.size(); ++i) out += (i ? ", " : "") + values_[i].render(indent);
+        return out + "]";
+      }
+      const std::string inner = indent + "  ";
+      std::string out = "[\n";
+      for (std::size_t i = 0; i < values_.size(); ++i)
+        out += inner + values_[i].render(inner) + (i + 1 < values_.size() ? ",\n" : "\n");
+      return out + indent + "]";
+    }
+    case Kind::kObject: return object_->render(indent);
+    case Kind::kRendered: return text_;
   }
   return "null";
 }
 
-namespace {
-
-/// A JSON object built from leaves: members in order of first use.
-struct JsonNode {
+/// A member of a JSON object: a value, or an object of its own members in order of first use.
+struct JsonObject::Node {
   std::string key;
-  std::optional<JsonValue> value;  // a leaf; else an object of `members`
-  std::vector<JsonNode> members;
+  std::optional<JsonValue> value;
+  std::vector<Node> members;
+  bool expanded = false;
 
-  JsonNode& member(const std::string& k) {
+  Node& member(const std::string& k) {
     for (auto& m : members)
       if (m.key == k) return m;
-    members.push_back(JsonNode{k, std::nullopt, {}});
+    members.push_back(Node{k, std::nullopt, {}, false});
     return members.back();
   }
-  void add(const std::string& table, const JsonLeaf& leaf) {
-    if (leaf.path.empty()) throw std::invalid_argument(table + ": a JSON leaf without a key path");
-    JsonNode* node = this;
+  Node& at(const std::vector<std::string>& path, const std::string& what) {
+    Node* node = this;
     std::string where;
-    for (const auto& k : leaf.path) {
+    for (const auto& k : path) {
       where += (where.empty() ? "" : ".") + k;
-      if (node->value) throw std::invalid_argument(table + ": JSON key path " + where + " is inside a value");
+      if (node->value) throw std::invalid_argument(what + ": JSON key path " + where + " is inside a value");
       node = &node->member(k);
     }
-    if (node->value || !node->members.empty())
-      throw std::invalid_argument(table + ": JSON key path " + where + " is given twice");
-    node->value = leaf.value;
+    return *node;
   }
-  std::string render() const {
-    if (value) return value->render();
-    std::string out = "{";
+  std::string render(const std::string& indent) const {
+    if (value) return value->render(indent);
+    if (!expanded) {
+      std::string out = "{";
+      for (std::size_t i = 0; i < members.size(); ++i)
+        out += (i ? ", " : "") + json_quoted(members[i].key) + ": " + members[i].render(indent);
+      return out + "}";
+    }
+    const std::string inner = indent + "  ";
+    std::string out = "{\n";
     for (std::size_t i = 0; i < members.size(); ++i)
-      out += (i ? ", " : "") + json_quoted(members[i].key) + ": " + members[i].render();
-    return out + "}";
+      out += inner + json_quoted(members[i].key) + ": " + members[i].render(inner) +
+             (i + 1 < members.size() ? ",\n" : "\n");
+    return out + indent + "}";
   }
 };
+
+JsonObject::JsonObject() : root_(std::make_shared<Node>()) {}
+
+void JsonObject::set(const std::vector<std::string>& path, JsonValue value, const std::string& what) {
+  if (path.empty()) throw std::invalid_argument(what + ": a JSON value without a key path");
+  if (root_.use_count() > 1) root_ = std::make_shared<Node>(*root_);  // copies do not share changes
+  Node& node = root_->at(path, what);
+  if (node.value || !node.members.empty()) {
+    std::string where;
+    for (const auto& k : path) where += (where.empty() ? "" : ".") + k;
+    throw std::invalid_argument(what + ": JSON key path " + where + " is given twice");
+  }
+  node.value = std::move(value);
+}
+
+void JsonObject::expand(const std::vector<std::string>& path) {
+  if (root_.use_count() > 1) root_ = std::make_shared<Node>(*root_);
+  root_->at(path, "JSON").expanded = true;
+}
+
+bool JsonObject::empty() const { return root_->members.empty(); }
+
+std::string JsonObject::render(const std::string& indent) const { return root_->render(indent); }
+
+namespace {
 
 std::string markdown_text(const std::string& text) {
   std::string out;
@@ -187,13 +247,13 @@ void Table::add_row(std::vector<Cell> cells, std::vector<JsonLeaf> json) {
   if (cells.size() != columns_.size())
     throw std::invalid_argument(key_ + ": a row of " + std::to_string(cells.size()) + " cells, the table has " +
                                 std::to_string(columns_.size()) + " columns");
-  JsonNode check;  // the row's own leaves must form an object
-  for (const auto& leaf : json) check.add(key_, leaf);
+  JsonObject check;  // the row's own leaves must form an object
+  for (const auto& leaf : json) check.set(leaf.path, leaf.value, key_);
   if (layout_ == JsonLayout::kTree) {
-    JsonNode all;  // and so must all rows' leaves together
+    JsonObject all;  // and so must all rows' leaves together
     for (const auto& row : rows_)
-      for (const auto& leaf : row.json) all.add(key_, leaf);
-    for (const auto& leaf : json) all.add(key_, leaf);
+      for (const auto& leaf : row.json) all.set(leaf.path, leaf.value, key_);
+    for (const auto& leaf : json) all.set(leaf.path, leaf.value, key_);
   }
   rows_.push_back(Row{std::move(cells), std::move(json)});
 }
@@ -240,16 +300,16 @@ std::string Table::json() const {
   if (layout_ == JsonLayout::kRecords) {
     std::string out = "[";
     for (std::size_t r = 0; r < rows_.size(); ++r) {
-      JsonNode node;
-      for (const auto& leaf : rows_[r].json) node.add(key_, leaf);
-      out += (r ? ", " : "") + node.render();
+      JsonObject object;
+      for (const auto& leaf : rows_[r].json) object.set(leaf.path, leaf.value, key_);
+      out += (r ? ", " : "") + object.render();
     }
     return out + "]";
   }
-  JsonNode node;
+  JsonObject object;
   for (const auto& row : rows_)
-    for (const auto& leaf : row.json) node.add(key_, leaf);
-  return node.render();
+    for (const auto& leaf : row.json) object.set(leaf.path, leaf.value, key_);
+  return object.render();
 }
 
 // ---- ours beside the paper ----------------------------------------------------------------

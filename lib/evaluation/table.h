@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -72,8 +73,10 @@ class Cell {
   std::string markdown_, csv_;  // texts (markdown_ also a number's own Markdown text)
 };
 
-/// A value of report.json: a number, a list of numbers, a text or null. Non-finite numbers are
-/// null.
+class JsonObject;
+
+/// A value of report.json: a number, a list of numbers, a text, null, a list of values, an
+/// object, or a value rendered before (a table's json()). Non-finite numbers are null.
 class JsonValue {
  public:
   static JsonValue number(double v);
@@ -83,13 +86,45 @@ class JsonValue {
   static JsonValue statistics(const Aggregate& a) { return numbers({a.mean, a.std, a.max}); }
   static JsonValue text(std::string s);
   static JsonValue null();
-  std::string render() const;
+  /// A list; `expanded`: one element per line.
+  static JsonValue array(std::vector<JsonValue> values, bool expanded = false);
+  static JsonValue object(JsonObject object);
+  /// JSON text made by this file's renderers (Table::json(), JsonValue::render()), kept as it is.
+  static JsonValue rendered(std::string json);
+  /// `indent`: that of the line the value starts on (for expanded objects and lists inside).
+  std::string render(const std::string& indent = "") const;
 
  private:
-  enum class Kind { kNumber, kNumbers, kText, kNull };
+  enum class Kind { kNumber, kNumbers, kText, kNull, kArray, kObject, kRendered };
+  explicit JsonValue(Kind kind);
+  static JsonValue with_text(Kind kind, std::string s);
   Kind kind_ = Kind::kNull;
+  bool expanded_ = false;
   std::vector<double> numbers_;
   std::string text_;
+  std::vector<JsonValue> values_;
+  std::shared_ptr<const JsonObject> object_;
+};
+
+/// A JSON object built by key paths: members in order of first use, on one line unless expanded
+/// (one member per line, indented by two spaces a level). The one JSON emitter of the report,
+/// the tables and the commands' .json files.
+class JsonObject {
+ public:
+  JsonObject();
+  /// The value at `path`, creating the objects on the way. std::invalid_argument (naming `what`
+  /// and the path) for an empty path, a path given twice, or one inside a value.
+  void set(const std::vector<std::string>& path, JsonValue value, const std::string& what = "JSON");
+  /// Renders the object at `path` ({}: this one, which need not have members yet) with one member
+  /// per line.
+  void expand(const std::vector<std::string>& path = {});
+  bool empty() const;
+  std::string render(const std::string& indent = "") const;
+
+  struct Node;  // defined in table.cpp
+
+ private:
+  std::shared_ptr<Node> root_;
 };
 
 /// A value at a key path of the table's JSON object, e.g. {"estimator1", "pitch"} -> [m, s, x].

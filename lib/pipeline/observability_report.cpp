@@ -105,7 +105,6 @@ using evaluation::Notation;
 /// A tolerance or a stride as the flags take it ("1e-08", "50").
 std::string tol_text(double t) { return format_number(t, 6); }
 std::string sci(double v) { return format_number(v, 1, Notation::kExponent); }
-std::string full(double v) { return format_number(v, evaluation::kExactDigits); }
 
 std::string paper_text(const io::PaperTables& paper, const SetObservability& s) {
   if (s.paper_key.empty()) return "30 (text)";  // section 4.2: the estimators are always observable
@@ -442,50 +441,62 @@ void write_observability_report(const ObservabilityReport& report, const io::Pap
   write("ranks.md", format_observability_report(report, paper));
   write("ranks.csv", ranks_table(report, paper).csv());
   // JSON keyed like configs/paper_tables.yaml (the tables of `evaluate report`), then the details.
-  std::string json = "{\n";
+  using evaluation::JsonValue;
+  evaluation::JsonObject json;
   for (const char* table : {"table8_observability_rank", "table9_observability_rank"}) {
     std::vector<RankRow> rows;
     for (const SetObservability& s : report.sets)
       if (s.paper_key.rfind(table, 0) == 0) rows.push_back({s.set, s.all.text(), paper_text(paper, s)});
-    json += "  " + evaluation::json_quoted(table) + ": " + rank_table(table, table, rows).json() + ",\n";
+    json.set({table}, JsonValue::rendered(rank_table(table, table, rows).json()));
   }
-  json += "  \"tolerance\": " + full(o.tolerance) + ",\n  \"tolerances\": [";
-  for (std::size_t t = 0; t < report.tolerances.size(); ++t)
-    json += (t ? ", " : "") + full(report.tolerances[t]);
-  json += "],\n  \"stride_s\": " + full(o.stride) + ",\n  \"time_step_s\": " + full(o.time_step) +
-          ",\n  \"gravity\": " + full(o.gravity) + ",\n  \"scale_kind\": \"" +
-          (o.dataset_scale ? "dataset" : "physical") + "\",\n  \"scale\": [";
-  for (int k = 0; k < reduced::kStateSize; ++k) json += (k ? ", " : "") + full(report.scale[k]);
-  json += "],\n  \"runs\": " + std::to_string(report.runs.size()) +
-          ",\n  \"samples\": " + std::to_string(report.samples) +
-          ",\n  \"rest_samples\": " + std::to_string(report.rest_samples) +
-          ",\n  \"airborne_samples\": " + std::to_string(report.airborne_samples) +
-          ",\n  \"sets\": [";
+  json.set({"tolerance"}, JsonValue::number(o.tolerance));
+  json.set({"tolerances"}, JsonValue::numbers(report.tolerances));
+  json.set({"stride_s"}, JsonValue::number(o.stride));
+  json.set({"time_step_s"}, JsonValue::number(o.time_step));
+  json.set({"gravity"}, JsonValue::number(o.gravity));
+  json.set({"scale_kind"}, JsonValue::text(o.dataset_scale ? "dataset" : "physical"));
+  json.set({"scale"}, JsonValue::numbers(std::vector<double>(report.scale.data(), report.scale.data() + reduced::kStateSize)));
+  json.set({"runs"}, JsonValue::count(report.runs.size()));
+  json.set({"samples"}, JsonValue::number(static_cast<double>(report.samples)));
+  json.set({"rest_samples"}, JsonValue::number(static_cast<double>(report.rest_samples)));
+  json.set({"airborne_samples"}, JsonValue::number(static_cast<double>(report.airborne_samples)));
   auto range_json = [](const RankRange& r) {
-    if (r.count == 0) return std::string("null");
-    return "{\"min\": " + std::to_string(r.min) + ", \"max\": " + std::to_string(r.max) +
-           ", \"text\": \"" + r.text() + "\", \"samples\": " + std::to_string(r.count) + "}";
+    if (r.count == 0) return JsonValue::null();
+    evaluation::JsonObject range;
+    range.set({"min"}, JsonValue::number(r.min));
+    range.set({"max"}, JsonValue::number(r.max));
+    range.set({"text"}, JsonValue::text(r.text()));
+    range.set({"samples"}, JsonValue::number(static_cast<double>(r.count)));
+    return JsonValue::object(range);
   };
-  for (std::size_t i = 0; i < report.sets.size(); ++i) {
-    const SetObservability& s = report.sets[i];
-    json += std::string(i ? "," : "") + "\n    {\"set\": \"" + s.set + "\", \"paper_key\": \"" +
-            s.paper_key + "\", \"paper\": \"" + paper_text(paper, s) + "\",\n     \"all\": " +
-            range_json(s.all) + ",\n     \"rest\": " + range_json(s.rest) +
-            ",\n     \"contact\": " + range_json(s.contact) +
-            ",\n     \"airborne\": " + range_json(s.airborne) +
-            ",\n     \"static\": " + std::to_string(s.static_rank) + ",\n     \"by_tolerance\": {";
-    for (std::size_t t = 0; t < report.tolerances.size(); ++t)
-      json += std::string(t ? ", " : "") + "\"" + tol_text(report.tolerances[t]) +
-              "\": {\"all\": \"" + s.by_tolerance[t].text() + "\", \"rest\": \"" +
-              s.rest_by_tolerance[t].text() + "\", \"static\": " +
-              std::to_string(s.static_by_tolerance[t]) + "}";
-    json += "},\n     \"naive\": " + range_json(s.naive) + ", \"stacked\": " + range_json(s.stacked) +
-            ",\n     \"smallest_pivot\": " + full(s.smallest_pivot) +
-            ", \"largest_rejected\": " + full(s.largest_rejected) +
-            ", \"close_calls\": " + std::to_string(s.close_calls) + "}";
+  std::vector<JsonValue> sets;
+  for (const SetObservability& s : report.sets) {
+    evaluation::JsonObject set;
+    set.set({"set"}, JsonValue::text(s.set));
+    set.set({"paper_key"}, JsonValue::text(s.paper_key));
+    set.set({"paper"}, JsonValue::text(paper_text(paper, s)));
+    set.set({"all"}, range_json(s.all));
+    set.set({"rest"}, range_json(s.rest));
+    set.set({"contact"}, range_json(s.contact));
+    set.set({"airborne"}, range_json(s.airborne));
+    set.set({"static"}, JsonValue::number(s.static_rank));
+    for (std::size_t t = 0; t < report.tolerances.size(); ++t) {
+      const std::string tol = tol_text(report.tolerances[t]);
+      set.set({"by_tolerance", tol, "all"}, JsonValue::text(s.by_tolerance[t].text()));
+      set.set({"by_tolerance", tol, "rest"}, JsonValue::text(s.rest_by_tolerance[t].text()));
+      set.set({"by_tolerance", tol, "static"}, JsonValue::number(s.static_by_tolerance[t]));
+    }
+    if (report.tolerances.empty()) set.set({"by_tolerance"}, JsonValue::object(evaluation::JsonObject()));
+    set.set({"naive"}, range_json(s.naive));
+    set.set({"stacked"}, range_json(s.stacked));
+    set.set({"smallest_pivot"}, JsonValue::number(s.smallest_pivot));
+    set.set({"largest_rejected"}, JsonValue::number(s.largest_rejected));
+    set.set({"close_calls"}, JsonValue::number(static_cast<double>(s.close_calls)));
+    sets.push_back(JsonValue::object(set));
   }
-  json += "\n  ]\n}\n";
-  write("ranks.json", json);
+  json.set({"sets"}, JsonValue::array(sets, true));
+  json.expand();
+  write("ranks.json", json.render() + "\n");
 
   std::vector<evaluation::Column> run_columns = {{"", "scenario"}, {"", "samples"}, {"", "rest_samples"},
                                                  {"", "airborne_samples"}};

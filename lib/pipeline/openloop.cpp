@@ -133,9 +133,11 @@ void write_table6(const Table6& table, const std::string& paper_tables_path,
   const evaluation::Table t = table6(table.all, io::PaperTables::load(paper_tables_path));
   io::write_file_atomically((dir / "table6.md").string(), titled_markdown(t));
   io::write_file_atomically((dir / "table6.csv").string(), t.csv());
-  io::write_file_atomically((dir / "table6.json").string(), "{\n  " + evaluation::json_quoted(t.key()) + ": " + t.json() +
-                                                                ",\n  \"runs\": " + std::to_string(table.runs.size()) +
-                                                                "\n}\n");
+  evaluation::JsonObject json;
+  json.set({t.key()}, evaluation::JsonValue::rendered(t.json()));
+  json.set({"runs"}, evaluation::JsonValue::count(table.runs.size()));
+  json.expand();
+  io::write_file_atomically((dir / "table6.json").string(), json.render() + "\n");
   // All digits, as before the layout became the report's per-run file's (which has kRunDigits).
   io::write_file_atomically((dir / "runs.csv").string(), runs_table(table.runs, false).csv(evaluation::kExactDigits));
 }

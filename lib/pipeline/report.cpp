@@ -27,7 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 
 using evaluation::format_number;
-using evaluation::json_quoted;
+using evaluation::JsonValue;
 
 /// A present table of the report: its key, title and three renderings.
 ReportTable rendered(const evaluation::Table& table, std::string runs_csv = "", std::string note = "") {
@@ -244,6 +244,11 @@ std::vector<std::pair<std::string, double>> read_timing(const std::string& path)
     double seconds = 0;
     if (!(ss >> name >> seconds) || !std::isfinite(seconds) || seconds < 0)
       throw std::invalid_argument(path + ":" + std::to_string(n) + ": expected '<stage> <seconds>', got '" + line + "'");
+    // Stages are the keys of report.json's timing block; "evaluate" is the report's own.
+    const bool repeated = std::any_of(out.begin(), out.end(), [&](const auto& stage) { return stage.first == name; });
+    if (repeated || name == "evaluate")
+      throw std::invalid_argument(path + ":" + std::to_string(n) + ": stage '" + name + "' " +
+                                  (repeated ? "given twice" : "is the report's own (its time is added as evaluate)"));
     out.emplace_back(name, seconds);
   }
   return out;
@@ -386,7 +391,7 @@ VariantTables variant_tables(const fs::path& root, ReferenceSet& refs, const io:
   } else {
     x.markdown = "Each set is a seeded draw of `mbsim perturb` (the same seed as p1-p5); the relative RMSE of all their "
                  "runs pooled, beside the paper's 5-set numbers.\n\n| set | estimate files | runs without an estimate |\n|---|---|---|\n";
-    x.json = "\"sets\": [";
+    std::vector<evaluation::JsonValue> set_list;
     std::size_t total_missing = 0;
     for (std::size_t i = 0; i < extra_sets.size(); ++i) {
       const fs::path& s = extra_sets[i];
@@ -395,11 +400,14 @@ VariantTables variant_tables(const fs::path& root, ReferenceSet& refs, const io:
       const std::size_t missing = missing_under(*report, s);
       total_missing += missing;
       x.markdown += "| " + s.filename().string() + " | " + std::to_string(files) + " | " + std::to_string(missing) + " |\n";
-      x.json += std::string(i ? ", " : "") + "{\"set\": " + json_quoted(s.filename().string()) + ", \"estimates\": " +
-                std::to_string(files) + ", \"runs_without_estimate\": " + std::to_string(missing) + "}";
+      evaluation::JsonObject set;
+      set.set({"set"}, JsonValue::text(s.filename().string()));
+      set.set({"estimates"}, JsonValue::count(files));
+      set.set({"runs_without_estimate"}, JsonValue::count(missing));
+      set_list.push_back(JsonValue::object(set));
     }
     x.markdown += "| all | | " + std::to_string(total_missing) + " |\n";
-    x.json += "], \"runs_without_estimate\": " + std::to_string(total_missing);
+    x.members = {{"sets", JsonValue::array(set_list)}, {"runs_without_estimate", JsonValue::count(total_missing)}};
     x.tables = perturbation_tables(extra_runs, nominal_rows, range + " pooled", "not run: no estimate files in " + range, paper);
   }
 
@@ -608,31 +616,29 @@ void section_markdown(const ReportSection& s, const std::string& heading, std::s
   for (const auto& sub : s.sections) section_markdown(sub, heading + "#", out);
 }
 
-/// The members of a JSON object holding `tables` and `sections`: each present table, the
-/// section's own members, each present section (an object), and "not_run" (the others).
-std::vector<std::string> block_members(const std::vector<ReportTable>& tables, const std::vector<ReportSection>& sections,
-                                       const std::string& own, const std::string& indent) {
-  std::vector<std::string> members;
-  std::string not_run;
+/// The object of a block holding `tables`, `sections` and its own `members`: each present table,
+/// the members, each present section (an object, one member per line), and "not_run" (the
+/// others, with why).
+evaluation::JsonObject block_json(const std::vector<ReportTable>& tables, const std::vector<ReportSection>& sections,
+                                  const std::vector<std::pair<std::string, JsonValue>>& members) {
+  evaluation::JsonObject block, not_run;
   for (const auto& t : tables) {
     if (t.present)
-      members.push_back(json_quoted(t.key) + ": " + t.json);
+      block.set({t.key}, JsonValue::rendered(t.json), "report.json");
     else
-      not_run += std::string(not_run.empty() ? "" : ", ") + json_quoted(t.key) + ": " + json_quoted(t.missing);
+      not_run.set({t.key}, JsonValue::text(t.missing), "report.json");
   }
-  if (!own.empty()) members.push_back(own);
+  for (const auto& [key, value] : members) block.set({key}, value, "report.json");
   for (const auto& s : sections) {
     if (!s.present()) {
-      not_run += std::string(not_run.empty() ? "" : ", ") + json_quoted(s.key) + ": " + json_quoted(s.missing);
+      not_run.set({s.key}, JsonValue::text(s.missing), "report.json");
       continue;
     }
-    std::string body = "{\n";
-    const auto inner = block_members(s.tables, s.sections, s.json, indent + "  ");
-    for (std::size_t i = 0; i < inner.size(); ++i) body += indent + "  " + inner[i] + (i + 1 < inner.size() ? ",\n" : "\n");
-    members.push_back(json_quoted(s.key) + ": " + body + indent + "}");
+    block.set({s.key}, JsonValue::object(block_json(s.tables, s.sections, s.members)), "report.json");
   }
-  members.push_back("\"not_run\": {" + not_run + "}");
-  return members;
+  block.set({"not_run"}, JsonValue::object(not_run), "report.json");
+  block.expand();
+  return block;
 }
 
 void section_files(const std::vector<ReportTable>& tables, const std::vector<ReportSection>& sections, const fs::path& out,
@@ -690,42 +696,38 @@ std::string Report::markdown() const {
 }
 
 std::string Report::json() const {
-  std::vector<std::string> members = block_members(tables, sections, "", "  ");
-  std::string runs_list = "\"runs\": [";
-  bool first = true;
+  evaluation::JsonObject doc = block_json(tables, sections, {});
+  std::vector<JsonValue> runs_list;
   for (const auto& [dir, n] : runs) {
-    runs_list += std::string(first ? "" : ", ") + "{\"folder\": " + json_quoted(dir) + ", \"estimates\": " + std::to_string(n) + "}";
-    first = false;
+    evaluation::JsonObject folder;
+    folder.set({"folder"}, JsonValue::text(dir));
+    folder.set({"estimates"}, JsonValue::count(n));
+    runs_list.push_back(JsonValue::object(folder));
   }
-  members.push_back(runs_list + "]");
+  doc.set({"runs"}, JsonValue::array(runs_list));
   // A list, not a map keyed by folder: a folder name may hold a '.' (noise/imu-0.5), which a key
   // path of the checker cannot.
-  std::string missing_list = "\"missing\": [";
-  first = true;
+  std::vector<JsonValue> missing_list;
   for (const auto& [dir, ids] : missing) {
-    missing_list += std::string(first ? "" : ", ") + "{\"folder\": " + json_quoted(dir) + ", \"count\": " +
-                    std::to_string(ids.size()) + ", \"runs\": [";
-    std::string why;
-    for (std::size_t i = 0; i < ids.size(); ++i) {
-      missing_list += (i ? ", " : "") + json_quoted(ids[i]);
-      const std::string r = reason_of(*this, dir, ids[i]);
-      why += (i ? ", " : "") + (r.empty() ? std::string("null") : json_quoted(r));
+    std::vector<JsonValue> id_list, why;
+    for (const auto& id : ids) {
+      id_list.push_back(JsonValue::text(id));
+      const std::string r = reason_of(*this, dir, id);
+      why.push_back(r.empty() ? JsonValue::null() : JsonValue::text(r));
     }
-    missing_list += "], \"why\": [" + why + "]}";
-    first = false;
+    evaluation::JsonObject folder;
+    folder.set({"folder"}, JsonValue::text(dir));
+    folder.set({"count"}, JsonValue::count(ids.size()));
+    folder.set({"runs"}, JsonValue::array(id_list));
+    folder.set({"why"}, JsonValue::array(why));
+    missing_list.push_back(JsonValue::object(folder));
   }
-  members.push_back(missing_list + "]");
-  members.push_back("\"missing_total\": " + std::to_string(missing_total()));
-  std::string timing_block = "\"timing\": {";
-  first = true;
-  for (const auto& [name, s] : timing) {
-    timing_block += std::string(first ? "" : ", ") + json_quoted(name) + ": " + evaluation::JsonValue::number(s).render();
-    first = false;
-  }
-  members.push_back(timing_block + "}");
-  std::string out = "{\n";
-  for (std::size_t i = 0; i < members.size(); ++i) out += "  " + members[i] + (i + 1 < members.size() ? ",\n" : "\n");
-  return out + "}\n";
+  doc.set({"missing"}, JsonValue::array(missing_list));
+  doc.set({"missing_total"}, JsonValue::count(missing_total()));
+  evaluation::JsonObject timing_block;
+  for (const auto& [name, s] : timing) timing_block.set({name}, JsonValue::number(s), "report.json timing");
+  doc.set({"timing"}, JsonValue::object(timing_block));
+  return doc.render() + "\n";
 }
 
 namespace {

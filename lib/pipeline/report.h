@@ -31,6 +31,8 @@
 #include <utility>
 #include <vector>
 
+#include "evaluation/table.h"
+
 namespace ridesense::pipeline {
 
 struct ReportOptions {
@@ -67,7 +69,8 @@ struct ReportSection {
   std::string title;     ///< its heading in report.md
   std::string missing;   ///< why not, when the whole block was not run ("" when present)
   std::string markdown;  ///< text under the heading, before the tables
-  std::string json;      ///< members besides the tables, e.g. "\"sets\": [...]" ("" for none)
+  /// members of its report.json object besides the tables, e.g. "sets" (none: empty)
+  std::vector<std::pair<std::string, evaluation::JsonValue>> members;
   std::vector<ReportTable> tables;
   std::vector<ReportSection> sections;  ///< blocks inside this one
   bool present() const { return missing.empty(); }

@@ -166,6 +166,47 @@ TEST(Table, RowChecks) {
   EXPECT_EQ(t.json(), "{\"roll\": {\"rmse\": 1}}");
 }
 
+TEST(JsonObject, ExpandedObjectsAndListsOneMemberPerLineTheRestOnOne) {
+  JsonObject inner;
+  inner.set({"sets"}, JsonValue::array({JsonValue::text("p6"), JsonValue::text("p7")}));
+  inner.set({"runs_without_estimate"}, JsonValue::count(3));
+  inner.expand();
+  JsonObject doc;
+  doc.set({"table6", "roll", "rmse"}, JsonValue::numbers({1, 2, 3}));
+  doc.set({"block"}, JsonValue::object(inner));
+  doc.set({"list"}, JsonValue::array({JsonValue::null(), JsonValue::rendered("{\"a\": 1}")}, true));
+  doc.set({"timing", "evaluate"}, JsonValue::number(0.5));
+  doc.expand();
+  EXPECT_EQ(doc.render(),
+            "{\n"
+            "  \"table6\": {\"roll\": {\"rmse\": [1, 2, 3]}},\n"
+            "  \"block\": {\n"
+            "    \"sets\": [\"p6\", \"p7\"],\n"
+            "    \"runs_without_estimate\": 3\n"
+            "  },\n"
+            "  \"list\": [\n"
+            "    null,\n"
+            "    {\"a\": 1}\n"
+            "  ],\n"
+            "  \"timing\": {\"evaluate\": 0.5}\n"
+            "}");
+  EXPECT_EQ(JsonObject().render(), "{}");
+  EXPECT_TRUE(JsonObject().empty());
+}
+
+TEST(JsonObject, ACopyDoesNotShareLaterChanges) {
+  JsonObject a;
+  a.set({"x"}, JsonValue::number(1));
+  JsonObject b = a;
+  b.set({"y"}, JsonValue::number(2));
+  b.expand();
+  EXPECT_EQ(a.render(), "{\"x\": 1}");
+  EXPECT_EQ(b.render(), "{\n  \"x\": 1,\n  \"y\": 2\n}");
+  EXPECT_THROW(a.set({"x"}, JsonValue::number(3)), std::invalid_argument);
+  EXPECT_THROW(a.set({"x", "z"}, JsonValue::number(3)), std::invalid_argument);
+  EXPECT_THROW(a.set({}, JsonValue::number(3)), std::invalid_argument);
+}
+
 TEST(ComparisonCells, OursBesideThePaperWithTheRatio) {
   Aggregate a;
   a.mean = 0.000752;

@@ -248,6 +248,30 @@ std::vector<double> numbers_at(const io::PaperTables& json, const std::string& p
   return v.value_or(std::vector<double>{});
 }
 
+TEST_F(ReportTest, ATimingFileStageIsAKeyOfReportJsonOnce) {
+  ReportOptions o;
+  o.results_dir = (*dir_ / "results").string();
+  o.reference_dir = (*dir_ / "reference").string();
+  o.paper_path = kSource + "/configs/paper_tables.yaml";
+  o.timing_path = (*dir_ / "timing.txt").string();
+  io::write_file_atomically(o.timing_path, "generate 1.5\nekf-run 2\n");
+  const std::string json = build_report(o).json();
+  EXPECT_NE(json.find("\"timing\": {\"generate\": 1.5, \"ekf-run\": 2, \"evaluate\": "), std::string::npos) << json;
+  for (const char* bad : {"generate 1.5\nekf-run 2\ngenerate 3\n", "evaluate 4\n"}) {
+    io::write_file_atomically(o.timing_path, bad);
+    try {
+      (void)build_report(o);
+      ADD_FAILURE() << "no error for " << bad;
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(o.timing_path + ":", 0), 0u) << what;
+      EXPECT_NE(what.find(std::string(bad).size() > 12 ? ":3: stage 'generate' given twice" : ":1: stage 'evaluate'"),
+                std::string::npos)
+          << what;
+    }
+  }
+}
+
 TEST_F(ReportTest, PaperEstimatorTangentialReferenceAndFurtherSetsAreBlocksCheckedAgainstThePaper) {
   const fs::path root = *dir_ / "results_variants", tangential_ref = *dir_ / "reference_tangential";
   const auto recursive = fs::copy_options::recursive;

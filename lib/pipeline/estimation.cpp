@@ -7,6 +7,7 @@
 #include "evaluation/metrics.h"
 #include "evaluation/table.h"
 #include "io/hdf5_file.h"
+#include "pipeline/evaluate.h"
 
 namespace ridesense::pipeline {
 namespace {
@@ -115,34 +116,20 @@ RunErrors run_errors(const estimation::FilterOutput& out, const estimation::Trut
 RunErrors run_errors(const std::vector<reduced::StateVec>& estimate, const estimation::TruthRun& truth) {
   const std::size_t n = std::min(estimate.size(), truth.size());
   if (n == 0) throw std::invalid_argument("run_errors: no samples");
-  auto series = [&](const std::vector<reduced::StateVec>& xs, int index) {
-    std::vector<double> v(n);
-    for (std::size_t k = 0; k < n; ++k) v[k] = xs[k][index];
-    return v;
+  // The errors `evaluate` computes (compare_runs), of the states' signals over the common samples.
+  auto signals = [n](const std::vector<reduced::StateVec>& states) {
+    const std::vector<double> time(n, 0.0);  // absolute errors do not use the times
+    return states.size() == n ? ride_signals(time, states)
+                              : ride_signals(time, std::vector<reduced::StateVec>(states.begin(), states.begin() + n));
   };
-  auto radius = [&](const std::vector<reduced::StateVec>& xs, int i) {
-    std::vector<double> v(n);
-    for (std::size_t k = 0; k < n; ++k)
-      v[k] = xs[k][StateIndex::kZ + StateIndex::kWheel + i] - xs[k][StateIndex::kZr + i];
-    return v;
-  };
+  const RunComparison c = compare_runs(signals(estimate), signals(truth));
+  auto rmse = [&c](Metric m) { return c.rmse[static_cast<int>(m)]; };
   RunErrors e;
-  e.pitch = evaluation::rmse(series(estimate, StateIndex::kZ + StateIndex::kPitch),
-                             series(truth, StateIndex::kZ + StateIndex::kPitch));
-  e.roll = evaluation::rmse(series(estimate, StateIndex::kZ + StateIndex::kRoll),
-                            series(truth, StateIndex::kZ + StateIndex::kRoll));
-  evaluation::CornerSignals dl_e, dl_t, zr_e, zr_t, rl_e, rl_t;
-  for (int i = 0; i < 4; ++i) {
-    dl_e[i] = series(estimate, StateIndex::kDl + i);
-    dl_t[i] = series(truth, StateIndex::kDl + i);
-    zr_e[i] = series(estimate, StateIndex::kZr + i);
-    zr_t[i] = series(truth, StateIndex::kZr + i);
-    rl_e[i] = radius(estimate, i);
-    rl_t[i] = radius(truth, i);
-  }
-  e.suspension_deflection = evaluation::mean_corner_rmse(dl_e, dl_t);
-  e.contact_point_height = evaluation::mean_corner_rmse(zr_e, zr_t);
-  e.loaded_radius = evaluation::mean_corner_rmse(rl_e, rl_t);
+  e.pitch = rmse(Metric::kPitch);
+  e.roll = rmse(Metric::kRoll);
+  e.suspension_deflection = rmse(Metric::kSuspensionDeflection);
+  e.contact_point_height = rmse(Metric::kContactPointHeight);
+  e.loaded_radius = rmse(Metric::kLoadedRadius);
   return e;
 }
 

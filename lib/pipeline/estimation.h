@@ -38,7 +38,8 @@ estimation::EkfSettings ekf_settings(const reduced::ReducedModel& model,
                                      const MeasurementNoiseScale& scale = {});
 
 /// Per-run RMSE of the paper's Tables 10-11 (deflection, contact height, loaded radius: mean of
-/// the four corners' RMSE). Units m, rad.
+/// the four corners' RMSE). Units m, rad. Computed by compare_runs (pipeline/evaluate.h), the
+/// errors `evaluate` gives, over the samples estimate and truth have in common.
 struct RunErrors {
   double pitch = 0, roll = 0, suspension_deflection = 0, contact_point_height = 0, loaded_radius = 0;
 };

@@ -826,6 +826,12 @@ E id=O06 what="--timing file missing" file=no_such_timing.txt: place="cannot rea
 printf 'generate abc\n' >in/timing_bad.txt
 E id=O07 what="--timing line not '<stage> <seconds>'" file=in/timing_bad.txt:1: place="expected '<stage> <seconds>'" value="got 'generate abc'" out=out/O07 \
   -- "${EVR[@]}" --results res --timing in/timing_bad.txt --out out/O07
+printf 'generate 1.5\ngenerate 2.0\n' >in/timing_twice.txt
+E id=O11 what="--timing stage given twice" file=in/timing_twice.txt:2: place="stage 'generate' given twice" value=- out=out/O11 \
+  -- "${EVR[@]}" --results res --timing in/timing_twice.txt --out out/O11
+printf 'evaluate 1.5\n' >in/timing_own.txt
+E id=O12 what="--timing stage named evaluate (the report's own)" file=in/timing_own.txt:1: place="stage 'evaluate' is the report's own" value=- out=out/O12 \
+  -- "${EVR[@]}" --results res --timing in/timing_own.txt --out out/O12
 E id=O08 what="--results folder missing" file=no_such_folder place=--results value=- out=out/O08 \
   -- "${EVR[@]}" --results no_such_folder --out out/O08
 E id=O09 what="--reference folder missing" file=no_such_folder: place="not a folder of reference files" value=- out=out/O09 \

@@ -17,6 +17,7 @@ option(RIDESENSE_BUILD_TESTS "Build the test suite" ON)
 option(RIDESENSE_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(RIDESENSE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RIDESENSE_NATIVE "Optimise for this machine's CPU (-march=native; binaries are not portable)" OFF)
+option(RIDESENSE_FUZZ_REPLAY "Build the fuzz targets with a replay main() and test them on the fuzz corpora (any compiler; default: on in a sanitized build)" ${RIDESENSE_SANITIZE})
 option(RIDESENSE_FUZZ "Build the libFuzzer targets of fuzz/ (Clang only; instruments the libraries: use a separate build folder, see scripts/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -44,11 +45,24 @@ if(RIDESENSE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
 
-# ridesense_add_test(<name> <source> LIBS <targets...>): one gtest executable per *_test.cpp.
+# The sanitized subset that CI runs (docs/testing.md, "Sanitizers"): the tests of these layers
+# get the ctest label `sanitize`, as do the fuzz corpus replays (fuzz/replay/), and the target
+# ridesense_sanitize_subset builds only them (scripts/test.sh --sanitize-subset).
+set(RIDESENSE_SANITIZE_SUBSET_LAYERS math reduced estimation io)
+
+# ridesense_add_test(<name> <source> LIBS <targets...> [LABELS <labels...>]): one gtest
+# executable per *_test.cpp.
 function(ridesense_add_test name source)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "LIBS;LABELS" ${ARGN})
   if(NOT RIDESENSE_BUILD_TESTS)
     return()
+  endif()
+  set(label_property)
+  if(ARG_LABELS)
+    set(label_property LABELS "${ARG_LABELS}")
+  endif()
+  if("sanitize" IN_LIST ARG_LABELS)
+    set_property(GLOBAL APPEND PROPERTY RIDESENSE_SANITIZE_SUBSET_TARGETS ${name})
   endif()
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
@@ -56,16 +70,21 @@ function(ridesense_add_test name source)
     RIDESENSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RIDESENSE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "RIDESENSE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    PROPERTIES ENVIRONMENT "RIDESENSE_SOURCE_DIR=${PROJECT_SOURCE_DIR}" ${label_property})
 endfunction()
 
 # ridesense_add_tests_in(<folder> LIBS ...): every test/*_test.cpp of a lib folder.
 function(ridesense_add_tests_in folder)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   file(GLOB test_sources CONFIGURE_DEPENDS ${folder}/test/*_test.cpp)
+  get_filename_component(layer ${folder} NAME)
+  set(labels)
+  if(layer IN_LIST RIDESENSE_SANITIZE_SUBSET_LAYERS)
+    set(labels sanitize)
+  endif()
   foreach(source ${test_sources})
     get_filename_component(stem ${source} NAME_WE)
-    ridesense_add_test(${stem} ${source} LIBS ${ARG_LIBS})
+    ridesense_add_test(${stem} ${source} LIBS ${ARG_LIBS} LABELS ${labels})
   endforeach()
 endfunction()
 
@@ -79,4 +98,12 @@ endif()
 add_subdirectory(tests)
 if(RIDESENSE_FUZZ)
   add_subdirectory(fuzz)
+elseif(RIDESENSE_FUZZ_REPLAY AND RIDESENSE_BUILD_TESTS)
+  add_subdirectory(fuzz/replay)
+endif()
+
+if(RIDESENSE_BUILD_TESTS)
+  get_property(subset_targets GLOBAL PROPERTY RIDESENSE_SANITIZE_SUBSET_TARGETS)
+  add_custom_target(ridesense_sanitize_subset)
+  add_dependencies(ridesense_sanitize_subset ${subset_targets})
 endif()

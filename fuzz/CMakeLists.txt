@@ -32,16 +32,7 @@ foreach(lib ridesense_math ridesense_vehicle ridesense_multibody ridesense_reduc
 endforeach()
 
 # fuzz_<name> from <name>_fuzz.cpp.
-set(ridesense_fuzz_targets
-  vehicle_config
-  sensors_config
-  scenarios_config
-  reduced_model
-  tuning_file
-  paper_tables
-  hdf5_reader
-  reference_file
-)
+include(${CMAKE_CURRENT_SOURCE_DIR}/targets.cmake)
 foreach(name ${ridesense_fuzz_targets})
   add_executable(fuzz_${name} ${name}_fuzz.cpp)
   target_compile_options(fuzz_${name} PRIVATE

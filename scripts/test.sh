@@ -78,9 +78,9 @@ cd "${repo_root}"
 
 if ((sanitize)); then
   build_dir=build-sanitize
-  # -O1 -g1 (line tables: stacks keep file:line): the flags ASan recommends, and 5-7 times
-  # faster to compile than RelWithDebInfo's -O2 -g on the Eigen-heavy files (ekf_test.cpp: 74 s
-  # against 500 s on the shared 2-core machine), which is what lets CI afford the subset.
+  # -O1 -g1 (line tables: stacks keep file:line): the level ASan recommends, and much faster to
+  # compile than RelWithDebInfo's -O2 -g on the Eigen-heavy files (ekf_test.cpp: 74 s against
+  # 500 s on the shared 2-core machine), which is what lets CI afford the subset.
   cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DRIDESENSE_SANITIZE=ON
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG")
   # -fsanitize=undefined only reports and carries on by default: make UB fail the test.

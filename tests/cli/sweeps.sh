@@ -32,7 +32,7 @@ list=$("$ROOT/scripts/sweep_tuning.sh" --list --results "$TMP/r" --estimator bot
 
 list=$("$ROOT/scripts/sweep_perturbation.sh" --list --results "$TMP/r" --models /m --sets 3)
 [[ $(grep -c . <<<"$list") == 3 ]] || fail "perturbation sweep --sets 3: expected 3 jobs"
-grep -q "fitmodel fit --vehicle /m/perturbed/vehicle_p2.yaml --out /m/perturbed/reduced_p2.yaml && build/apps/ekf-run data/reference --model /m/perturbed/reduced_p2.yaml --tuning /m/tuning.yaml --allow-model-mismatch --out $TMP/r/perturbation/p2 " <<<"$list" \
+grep -q "fitmodel fit --vehicle /m/perturbed/vehicle_p2.yaml --out /m/perturbed/reduced_p2.yaml --samples \"\" && build/apps/ekf-run data/reference --model /m/perturbed/reduced_p2.yaml --tuning /m/tuning.yaml --allow-model-mismatch --out $TMP/r/perturbation/p2 " <<<"$list" \
   || fail "perturbation job 2 is not 'fit then ekf-run with the re-fitted model':
 $list"
 

@@ -9,7 +9,8 @@
 
 namespace ridesense::apps {
 
-inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitRunFailed = 1;  ///< a run failed (the filter stopped, a write failed)
+inline constexpr int kExitBadInput = 2;   ///< bad input: one line naming the file, key and value
 
 /// An integer flag's lower bound, as "--jobs: must be >= 1 (got 0)" (CLI11's PositiveNumber
 /// would say "Value 0 not in range 0.000000 to 1797...(309 digits)"). Text that is not an

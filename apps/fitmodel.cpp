@@ -24,8 +24,8 @@
 namespace {
 
 using namespace ridesense;
-constexpr int kExitFailed = 1;
-constexpr int kExitBadInput = 2;
+constexpr int kExitFailed = apps::kExitRunFailed;
+using apps::kExitBadInput;
 
 void write_samples_csv(const std::string& path, const reduced::FitResult& fit) {
   std::string csv = "corner,travel_m,strut_length_m,quantity,multibody,polynomial\n";

@@ -39,8 +39,8 @@ namespace {
 
 using namespace ridesense;
 
-constexpr int kExitRunFailed = 1;
-constexpr int kExitBadInput = 2;
+using apps::kExitBadInput;
+using apps::kExitRunFailed;
 
 int corner_index(const std::string& name) {
   for (int i = 0; i < vehicle::kNumCorners; ++i)

@@ -21,7 +21,7 @@
 namespace {
 
 using namespace ridesense;
-constexpr int kExitFailed = 1;
+constexpr int kExitFailed = apps::kExitRunFailed;
 
 /// "1e-6,1e-8,1e-10" -> numbers; throws std::invalid_argument naming the bad item.
 std::vector<double> parse_tolerances(const std::string& text) {

@@ -1,45 +1,52 @@
 #!/usr/bin/env bash
-# Reproduce the paper's pipeline on the shipped defaults, from a fresh Debian 12 machine:
-# install what is missing, build, run every stage and every sweep, and print every table of the
-# paper (6, 8-16), ours beside theirs.
-#
-#   scripts/reproduce.sh [--jobs N] [--force]
-#
-# Stages:
-#   deps          scripts/install_deps.sh (apt-get, only what is missing)
-#   build         Release build in build/
-#   static        mbsim static: the static equilibrium of the paper's vehicle
-#   generate      mbsim generate: the 72-run reference dataset of Table 4 in data/reference
-#   summary       mbsim summary: every file checked
-#   fit           fitmodel fit: the reduced model -> models/reduced.yaml
-#   openloop      fitmodel openloop: Table 6 -> results/openloop
-#   tuneq         tuneq: Q, R, sigma^2(zr_dot) -> models/tuning.yaml (the default, improved filter)
-#   tuneq-paper   tuneq --variant paper -> models/tuning_paper.yaml (the paper's filter exactly)
-#   ekf-run       both estimators over the 72 runs -> results/baseline/<estimator>/
-#   ekf-run-paper the same with the paper's filter -> results/paper_estimator/baseline/<estimator>/
-#   observability ranks of Tables 8-9 -> results/observability
-#   generate-tangential  mbsim generate with configs/vehicle_tangential.yaml (tangential tyre
-#                 forces) -> data/reference_tangential, then mbsim summary of it
-#   ekf-run-tangential   both tunings on it -> results/tangential/baseline,
-#                 results/paper_estimator/tangential/baseline (Tables 10-11 on it)
-#   perturbation  scripts/sweep_perturbation.sh --sets 25: the paper's 5 perturbed vehicles (Tables
-#                 12-13) and 20 more (pooled apart), re-fitted models
-#   noise         scripts/sweep_noise.sh: 0.5 and 0.25 of the sensor noise (Tables 14-16)
-#   tuning        scripts/sweep_tuning.sh: sigma^2(zr_dot) and dummy variances (Figs. 16-18)
-#   perturbation-paper, noise-paper  the two sweeps with models/tuning_paper.yaml (the paper's
-#                 5 perturbed sets) -> results/paper_estimator/{perturbation,noise}
-#   figures       plots into results/figures
-#   evaluate      evaluate report: every table, both estimators -> results/report.{md,json},
-#                 results/tables/*.csv
-# Complete, up-to-date files are skipped (dataset files, estimate files, finished sweep jobs),
-# so a second run only redoes what changed (--force regenerates the dataset and re-runs the
-# filters). Ends with every table, ours beside the paper's (results/report.md), and the wall
-# time of each stage (also in report.json's "timing" block).
+# Reproduce the paper's pipeline on the shipped defaults; what it does, its stages and flags:
+# usage() below (scripts/reproduce.sh --help prints it).
 set -euo pipefail
 
 # shellcheck source-path=SCRIPTDIR source=lib/common.sh
 source "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")/lib/common.sh"
 readonly TAG=reproduce.sh
+
+usage() {
+  cat <<'EOF'
+Reproduce the paper's pipeline on the shipped defaults, from a fresh Debian 12 machine:
+install what is missing, build, run every stage and every sweep, and print every table of the
+paper (6, 8-16), ours beside theirs.
+
+  scripts/reproduce.sh [--jobs N] [--force]
+
+Stages:
+  deps          scripts/install_deps.sh (apt-get, only what is missing)
+  build         Release build in build/
+  static        mbsim static: the static equilibrium of the paper's vehicle
+  generate      mbsim generate: the 72-run reference dataset of Table 4 in data/reference
+  summary       mbsim summary: every file checked
+  fit           fitmodel fit: the reduced model -> models/reduced.yaml
+  openloop      fitmodel openloop: Table 6 -> results/openloop
+  tuneq         tuneq: Q, R, sigma^2(zr_dot) -> models/tuning.yaml (the default, improved filter)
+  tuneq-paper   tuneq --variant paper -> models/tuning_paper.yaml (the paper's filter exactly)
+  ekf-run       both estimators over the 72 runs -> results/baseline/<estimator>/
+  ekf-run-paper the same with the paper's filter -> results/paper_estimator/baseline/<estimator>/
+  observability ranks of Tables 8-9 -> results/observability
+  generate-tangential  mbsim generate with configs/vehicle_tangential.yaml (tangential tyre
+                forces) -> data/reference_tangential, then mbsim summary of it
+  ekf-run-tangential   both tunings on it -> results/tangential/baseline,
+                results/paper_estimator/tangential/baseline (Tables 10-11 on it)
+  perturbation  scripts/sweep_perturbation.sh --sets 25: the paper's 5 perturbed vehicles (Tables
+                12-13) and 20 more (pooled apart), re-fitted models
+  noise         scripts/sweep_noise.sh: 0.5 and 0.25 of the sensor noise (Tables 14-16)
+  tuning        scripts/sweep_tuning.sh: sigma^2(zr_dot) and dummy variances (Figs. 16-18)
+  perturbation-paper, noise-paper  the two sweeps with models/tuning_paper.yaml (the paper's
+                5 perturbed sets) -> results/paper_estimator/{perturbation,noise}
+  figures       plots into results/figures
+  evaluate      evaluate report: every table, both estimators -> results/report.{md,json},
+                results/tables/*.csv
+Complete, up-to-date files are skipped (dataset files, estimate files, finished sweep jobs),
+so a second run only redoes what changed (--force regenerates the dataset and re-runs the
+filters). Ends with every table, ours beside the paper's (results/report.md), and the wall
+time of each stage (also in report.json's "timing" block).
+EOF
+}
 
 jobs="$(rs_nproc)"
 force=()
@@ -48,7 +55,7 @@ while (($# > 0)); do
     --jobs) rs_need_value "${TAG}" "$1" $#; jobs="$2"; shift ;;
     --jobs=*) jobs="${1#--jobs=}" ;;
     --force) force=(--force) ;;
-    -h | --help) sed -n '2,37p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) usage; exit 0 ;;
     *) rs_usage_die "${TAG}" "unknown argument '$1'" ;;
   esac
   shift

@@ -1,7 +1,4 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(NOT sources)
-  return()  # layer not written yet
-endif()
 add_library(ridesense_estimation ${sources})
 add_library(ridesense::estimation ALIAS ridesense_estimation)
 target_compile_features(ridesense_estimation PUBLIC cxx_std_17)

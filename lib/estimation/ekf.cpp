@@ -120,32 +120,6 @@ StateVec propagate_with(const reduced::ReducedModel& model, const StateVec& x, d
   return next;
 }
 
-}  // namespace
-
-StateMat propagate_covariance(const StateMat& a, const StateMat& p, double dt) {
-  constexpr int kV = 15;  // velocity block: z_dot, dl_dot, zr_dot
-  constexpr int kD = 11;  // distinct velocity rows: z_dot (7) and dl_dot (4)
-  const Eigen::Matrix<double, kD, kN> b = a.topRows<kD>();
-  // W = P C^T with C = [dt I, I] the position rows.
-  const Eigen::Matrix<double, kN, kV> w = dt * p.leftCols<kV>() + p.rightCols<kV>();
-  const Eigen::Matrix<double, kD, kN> bp = b.lazyProduct(p);
-  const Eigen::Matrix<double, kD, kD> bpb = bp.lazyProduct(b.transpose());
-  const Eigen::Matrix<double, kD, kV> bw = b.lazyProduct(w);
-  const Eigen::Matrix<double, kV, kV> cw = dt * w.topRows<kV>() + w.bottomRows<kV>();
-  // Velocity row r of A is distinct row d(r): zr_dot rows 11..14 repeat the wheel rows 3..6.
-  auto d = [](int r) { return r < kD ? r : r - 8; };
-  StateMat out;
-  for (int r = 0; r < kV; ++r) {
-    for (int c = 0; c < kV; ++c) out(r, c) = bpb(d(r), d(c));
-    out.block<1, kV>(r, kV) = bw.row(d(r));
-  }
-  out.block<kV, kV>(kV, 0) = out.block<kV, kV>(0, kV).transpose();
-  out.block<kV, kV>(kV, kV) = cw;
-  return out;
-}
-
-namespace {
-
 constexpr int kV = 15;  // velocity block: z_dot, dl_dot, zr_dot; the position block follows
 constexpr int kD = 11;  // distinct velocity rows of A: z_dot (7) and dl_dot (4)
 

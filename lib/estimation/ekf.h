@@ -90,11 +90,6 @@ void propagate_covariance(const TimeUpdateFactors& factors, StateMat* p, const S
 /// The same, A P A^T returned.
 StateMat propagate_covariance(const TimeUpdateFactors& factors, const StateMat& p);
 
-/// A P A^T for the A of propagate(), using its structure: the position rows are [dt I, I], the
-/// contact-rate rows copy the wheel rows of z_dot-, so only 11 rows of A are distinct. About a
-/// third of the work of the dense product (checked against it in ekf_test).
-StateMat propagate_covariance(const StateMat& a, const StateMat& p, double dt);
-
 /// Departures from the paper's time and measurement updates. The defaults are the paper's filter
 /// (eqs. 48-62), bit for bit; filter_variant("ridesense") is the default estimator.
 struct FilterVariant {

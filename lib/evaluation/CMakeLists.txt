@@ -1,7 +1,4 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(NOT sources)
-  return()  # layer not written yet
-endif()
 add_library(ridesense_evaluation ${sources})
 add_library(ridesense::evaluation ALIAS ridesense_evaluation)
 target_compile_features(ridesense_evaluation PUBLIC cxx_std_17)

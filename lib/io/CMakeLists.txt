@@ -1,7 +1,4 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(NOT sources)
-  return()  # layer not written yet
-endif()
 add_library(ridesense_io ${sources})
 add_library(ridesense::io ALIAS ridesense_io)
 target_compile_features(ridesense_io PUBLIC cxx_std_17)

@@ -21,9 +21,4 @@ inline Mat3 skew(const Vec3& a) {
   return s;
 }
 
-/// Inverse of skew() on the skew-symmetric part of m: vee(skew(a)) == a.
-inline Vec3 vee(const Mat3& m) {
-  return Vec3(0.5 * (m(2, 1) - m(1, 2)), 0.5 * (m(0, 2) - m(2, 0)), 0.5 * (m(1, 0) - m(0, 1)));
-}
-
 }  // namespace ridesense

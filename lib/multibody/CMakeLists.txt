@@ -1,7 +1,4 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(NOT sources)
-  return()  # layer not written yet
-endif()
 add_library(ridesense_multibody ${sources})
 add_library(ridesense::multibody ALIAS ridesense_multibody)
 target_compile_features(ridesense_multibody PUBLIC cxx_std_17)

@@ -1,7 +1,4 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(NOT sources)
-  return()  # layer not written yet
-endif()
 add_library(ridesense_pipeline ${sources})
 add_library(ridesense::pipeline ALIAS ridesense_pipeline)
 target_compile_features(ridesense_pipeline PUBLIC cxx_std_17)

@@ -1,7 +1,4 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(NOT sources)
-  return()  # layer not written yet
-endif()
 add_library(ridesense_reduced ${sources})
 add_library(ridesense::reduced ALIAS ridesense_reduced)
 target_compile_features(ridesense_reduced PUBLIC cxx_std_17)

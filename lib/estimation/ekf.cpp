@@ -40,13 +40,8 @@ const std::vector<std::string>& filter_variant_names() {
 }
 
 std::string filter_variant_name(const FilterVariant& variant) {
-  for (const std::string& name : filter_variant_names()) {
-    const FilterVariant v = filter_variant(name);
-    if (v.strut_kinematics == variant.strut_kinematics && v.zr_gate == variant.zr_gate &&
-        v.hold_airborne_road == variant.hold_airborne_road &&
-        v.gradient_extent == variant.gradient_extent)
-      return name;
-  }
+  for (const std::string& name : filter_variant_names())
+    if (filter_variant(name) == variant) return name;
   return {};
 }
 

@@ -111,10 +111,12 @@ struct FilterVariant {
   /// linear continuation of f*, not the quadratic's; 0 = never frozen.
   double gradient_extent = 0.0;
 
-  bool is_paper() const {
-    return strut_kinematics == reduced::StrutKinematics::kMotionRatio && zr_gate == 0.0 &&
-           !hold_airborne_road && gradient_extent == 0.0;
+  /// Every field equal (the one list of the fields to compare).
+  bool operator==(const FilterVariant& o) const {
+    return strut_kinematics == o.strut_kinematics && zr_gate == o.zr_gate &&
+           hold_airborne_road == o.hold_airborne_road && gradient_extent == o.gradient_extent;
   }
+  bool is_paper() const { return *this == FilterVariant{}; }
 };
 
 /// The named variants: "paper" (eqs. 48-62 as published) and "ridesense" (constraint-gradient

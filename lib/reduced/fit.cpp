@@ -27,8 +27,7 @@ void fit_constraints(const multibody::VehicleModel& model, const FitOptions& opt
   using Quad = math::MultiQuadratic<4>;
   multibody::VehicleData data(model);
   math::NormalStream random(options.seed);
-  const std::array<double, 4> half = {options.constraint_heave, options.constraint_roll,
-                                      options.constraint_pitch, options.constraint_wheel};
+  const std::array<double, 4> half = result->parameters.constraint_domain;  // set by the caller
   std::array<std::vector<std::array<double, 4>>, 4> inputs;
   std::array<std::vector<double>, 4> outputs;
   std::array<int, 4> failed{};

@@ -273,7 +273,7 @@ UpdateResult Ekf::update(const MeasVec& y) {
   UpdateResult r;
   MeasVec h;
   MeasJac hj;
-  measure(model_, s_.measurements, s_.gravity, x_, &h, &hj);
+  measure(model_, s_.measurements, s_.gravity, x_, &h, &hj, s_.variant.gradient_extent);
   const MeasVec* r_used = &s_.noise_variance;
   if (s_.variant.zr_gate > 0.0) {  // flat-road test of the contact-height dummies
     bool changed = false;

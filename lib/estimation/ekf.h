@@ -106,9 +106,10 @@ struct FilterVariant {
   /// of eq. 57 (the road does not follow an airborne wheel); the zr_dot_i row of A is zero, so its
   /// variance is Q's alone and the road's stays bounded while the tyre cannot see it.
   bool hold_airborne_road = false;
-  /// With kConstraintGradient: the gradient of f* is frozen beyond gradient_extent times the box
-  /// f* was fitted over (ReducedModel::strut_rates), so a state far outside the fit follows a
-  /// linear continuation of f*, not the quadratic's; 0 = never frozen.
+  /// f* is continued linearly beyond gradient_extent times the box it was fitted over
+  /// (ReducedModel::continued_constraint: its gradient frozen at the box's face), in f_c
+  /// (kConstraintGradient) and in the constraint rows h^c alike, so a state far outside the fit
+  /// follows one linear continuation of f*, not the quadratic's; 0 = the fitted quadratic.
   double gradient_extent = 0.0;
 
   /// Every field equal (the one list of the fields to compare).

@@ -75,7 +75,7 @@ std::vector<MeasurementSet> observability_sets() {
 }
 
 void measure(const reduced::ReducedModel& model, const MeasurementSet& set, double gravity,
-             const reduced::StateVec& x, MeasVec* h, MeasJac* jacobian) {
+             const reduced::StateVec& x, MeasVec* h, MeasJac* jacobian, double constraint_extent) {
   const int m = set.size();
   h->resize(m);
   if (jacobian) {
@@ -131,7 +131,7 @@ void measure(const reduced::ReducedModel& model, const MeasurementSet& set, doub
       case Component::kConstraint: {  // h^c = dl - f*(z)
         reduced::Vec7 grad;
         const reduced::Vec7 z = x.segment<7>(StateIndex::kZ);
-        (*h)[k] = x[StateIndex::kDl + r.corner] - model.constraint_strut_length(r.corner, z, &grad);
+        (*h)[k] = x[StateIndex::kDl + r.corner] - model.constraint_strut_length(r.corner, z, &grad, constraint_extent);
         if (jacobian) {
           (*jacobian)(k, StateIndex::kDl + r.corner) = 1.0;
           for (int j = 0; j < 7; ++j) (*jacobian)(k, StateIndex::kZ + j) -= grad[j];

@@ -58,8 +58,11 @@ std::vector<MeasurementSet> observability_sets();
 using MeasVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 20, 1>;
 using MeasJac = Eigen::Matrix<double, Eigen::Dynamic, reduced::kStateSize, Eigen::RowMajor, 20, reduced::kStateSize>;
 
-/// h(x) and H = dh/dx (exact). `gravity` [m/s^2].
+/// h(x) and H = dh/dx (exact). `gravity` [m/s^2]. `constraint_extent` > 0: h^c uses f*
+/// continued linearly beyond that many times its fit box (ReducedModel::continued_constraint,
+/// FilterVariant::gradient_extent), the same f* as the time update's f_c; 0: the fitted quadratic.
 void measure(const reduced::ReducedModel& model, const MeasurementSet& set, double gravity,
-             const reduced::StateVec& x, MeasVec* h, MeasJac* jacobian);
+             const reduced::StateVec& x, MeasVec* h, MeasJac* jacobian,
+             double constraint_extent = 0.0);
 
 }  // namespace ridesense::estimation

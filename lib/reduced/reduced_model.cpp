@@ -14,6 +14,26 @@ std::array<double, 4> constraint_variables(const ReducedModelParameters& p, int 
           z[S::kPitch] - p.z_static[S::kPitch], z[S::kWheel + i] - p.z_static[S::kWheel + i]};
 }
 
+/// v clamped to the box of `extent` times the fit domain, and which variables were clamped (so
+/// no longer depend on v). extent 0 or an unknown domain: v itself, none clamped.
+struct ClampedVariables {
+  std::array<double, 4> c{};
+  std::array<bool, 4> frozen{};
+};
+ClampedVariables clamp_to_box(const ReducedModelParameters& p, const std::array<double, 4>& v,
+                              double extent) {
+  ClampedVariables r{v, {}};
+  if (extent <= 0.0) return r;
+  for (int a = 0; a < 4; ++a) {
+    const double bound = extent * p.constraint_domain[a];
+    if (bound > 0.0 && std::abs(v[a]) > bound) {
+      r.c[a] = std::copysign(bound, v[a]);
+      r.frozen[a] = true;
+    }
+  }
+  return r;
+}
+
 }  // namespace
 
 Mat7 ReducedModel::inverse_mass(const Vec4& dl) const {
@@ -93,7 +113,7 @@ void ReducedModel::accelerations(const StateVec& x, ModelDerivatives* out, bool 
 }
 
 void ReducedModel::strut_rates(const StateVec& x, ModelDerivatives* out, bool jacobians,
-                               StrutKinematics kinematics, double gradient_extent) const {
+                               StrutKinematics kinematics, double extent) const {
   const RideState s{x};
   if (jacobians) out->dl_dot_jacobian.setZero();
   for (int i = 0; i < 4; ++i) {
@@ -101,33 +121,23 @@ void ReducedModel::strut_rates(const StateVec& x, ModelDerivatives* out, bool ja
     const int w = S::kWheel + i;
     const double d = s.dl()[i] - c.strut_length_static;
     const double mr = c.motion_ratio(d);
+    out->motion_ratio[i] = mr;
     if (kinematics == StrutKinematics::kConstraintGradient) {
-      // dl_dot = g . v_dot, g = grad f*(v), v = (z_CG, phi, theta, z_i) - static; d/dv = F v_dot.
-      const Vec7 z = s.z();
-      auto v = constraint_variables(p_, i, z);
-      std::array<bool, 4> frozen{};  // v[a] clamped: g no longer depends on it
-      if (gradient_extent > 0.0) {
-        for (int a = 0; a < 4; ++a) {
-          const double bound = gradient_extent * p_.constraint_domain[a];
-          if (bound > 0.0 && std::abs(v[a]) > bound) {
-            v[a] = std::copysign(bound, v[a]);
-            frozen[a] = true;
-          }
-        }
-      }
-      const auto g = c.constraint.gradient(v);
+      // dl_dot = g . v_dot, g = grad f*(c), c = v clamped to the box, v = (z_CG, phi, theta,
+      // z_i) - static; d/dv_a = [v_a free] (F v_dot)_a.
+      const ClampedVariables v = clamp_to_box(p_, constraint_variables(p_, i, s.z()), extent);
+      const auto g = c.constraint.gradient(v.c);
       const int idx[4] = {S::kZcg, S::kRoll, S::kPitch, w};
       double rate = 0.0;
       for (int a = 0; a < 4; ++a) rate += g[a] * s.z_dot()[idx[a]];
       out->dl_dot[i] = rate;
-      out->motion_ratio[i] = mr;
       if (!jacobians) continue;
       const auto f = c.constraint.hessian();
       auto row = out->dl_dot_jacobian.row(i);
       for (int a = 0; a < 4; ++a) {
         row(S::kZDot + idx[a]) = g[a];
         double h = 0.0;
-        if (!frozen[a])
+        if (!v.frozen[a])
           for (int b = 0; b < 4; ++b) h += f[a * 4 + b] * s.z_dot()[idx[b]];
         row(S::kZ + idx[a]) = h;
       }
@@ -136,7 +146,6 @@ void ReducedModel::strut_rates(const StateVec& x, ModelDerivatives* out, bool ja
     const double z_rel_dot = s.z_dot()[S::kZcg] + c.roll_lever * s.z_dot()[S::kRoll] +
                              c.pitch_lever * s.z_dot()[S::kPitch] - s.z_dot()[w];  // eqs. 44-47
     out->dl_dot[i] = mr * z_rel_dot;                                               // eq. 43
-    out->motion_ratio[i] = mr;
     if (!jacobians) continue;
     auto row = out->dl_dot_jacobian.row(i);
     row(S::kZDot + S::kZcg) = mr;
@@ -147,18 +156,38 @@ void ReducedModel::strut_rates(const StateVec& x, ModelDerivatives* out, bool ja
   }
 }
 
-double ReducedModel::constraint_strut_length(int corner, const Vec7& z, Vec7* gradient) const {
-  const CornerModel& c = p_.corners[corner];
-  const auto v = constraint_variables(p_, corner, z);
-  if (gradient) {
-    const auto g = c.constraint.gradient(v);
-    gradient->setZero();
-    (*gradient)[S::kZcg] = g[0];
-    (*gradient)[S::kRoll] = g[1];
-    (*gradient)[S::kPitch] = g[2];
-    (*gradient)[S::kWheel + corner] = g[3];
+ConstraintValue ReducedModel::continued_constraint(int corner, const Vec7& z, double extent) const {
+  const math::MultiQuadratic<4>& q = p_.corners[corner].constraint;
+  const std::array<double, 4> v = constraint_variables(p_, corner, z);
+  const auto [c, frozen] = clamp_to_box(p_, v, extent);
+  ConstraintValue f;
+  const std::array<double, 4> g = q.gradient(c);
+  const std::array<double, 16> hq = q.hessian();
+  f.value = q(c);
+  for (int b = 0; b < 4; ++b) f.value += g[b] * (v[b] - c[b]);
+  // d f / d v_a = g_a(c) + [a free] sum over frozen b of H_ab (v_b - c_b); d^2 f / d v_a d v_b =
+  // H_ab unless both a and b are frozen (then 0).
+  for (int a = 0; a < 4; ++a) {
+    f.gradient[a] = g[a];
+    for (int b = 0; b < 4; ++b) {
+      if (!frozen[a] && frozen[b]) f.gradient[a] += hq[a * 4 + b] * (v[b] - c[b]);
+      f.hessian[a * 4 + b] = frozen[a] && frozen[b] ? 0.0 : hq[a * 4 + b];
+    }
   }
-  return c.constraint(v);
+  return f;
+}
+
+double ReducedModel::constraint_strut_length(int corner, const Vec7& z, Vec7* gradient,
+                                             double extent) const {
+  const ConstraintValue f = continued_constraint(corner, z, extent);
+  if (gradient) {
+    gradient->setZero();
+    (*gradient)[S::kZcg] = f.gradient[0];
+    (*gradient)[S::kRoll] = f.gradient[1];
+    (*gradient)[S::kPitch] = f.gradient[2];
+    (*gradient)[S::kWheel + corner] = f.gradient[3];
+  }
+  return f.value;
 }
 
 StateVec ReducedModel::static_state() const {

@@ -77,6 +77,15 @@ struct ModelDerivatives {
   Vec4 motion_ratio = Vec4::Zero();  ///< MR_i at the state [-]
 };
 
+/// f*_i continued linearly beyond a box (ReducedModel::continued_constraint): its value [m], its
+/// gradient with respect to v = (dz_CG, dphi, dtheta, dz_i) [m/m, m/rad] and its Hessian
+/// (row-major 4 x 4, piecewise constant), all exact derivatives of the value.
+struct ConstraintValue {
+  double value = 0.0;
+  std::array<double, 4> gradient{};
+  std::array<double, 16> hessian{};
+};
+
 /// How f_c relates the strut-length rates to the ride coordinates.
 enum class StrutKinematics {
   kMotionRatio,          ///< eqs. 43-47: dl_dot_i = MR_i(dl_i) (z_CG_dot + a_i phi_dot + b_i theta_dot - z_i_dot), constant levers
@@ -97,19 +106,31 @@ class ReducedModel {
   /// f_mb: z_ddot from the whole state (eqs. 12-13, 54). With `jacobians`, also d z_ddot / d x.
   void accelerations(const StateVec& x, ModelDerivatives* out, bool jacobians = false) const;
 
-  /// f_c: dl_dot from z_dot and dl (eqs. 43-47, 55), or from z_dot and z (kConstraintGradient).
-  /// With `jacobians`, also d dl_dot / d x. gradient_extent (kConstraintGradient only, > 0): the
-  /// gradient of f*_i is evaluated with each variable of v clamped to gradient_extent times
-  /// constraint_domain, so beyond that box f* is continued linearly (its gradient frozen at the
-  /// box's face, that direction's Hessian terms zero) instead of as the fitted quadratic, whose
-  /// gradient far outside its fit can take any value; 0 (or an unknown domain) = not clamped.
+  /// f_c: dl_dot from z_dot and dl (eqs. 43-47, 55), or from z_dot and z (kConstraintGradient:
+  /// dl_dot_i = grad f*_i . z_dot). With `jacobians`, also d dl_dot / d x. extent
+  /// (kConstraintGradient only, > 0): the gradient of f*_i is taken with each variable of v
+  /// clamped to extent times constraint_domain (frozen at the box's face, that direction's
+  /// Hessian terms zero) instead of the fitted quadratic's, which far outside its fit can take
+  /// any value; 0 (or an unknown domain) = not clamped. This is grad f*(clamp(v)), not the
+  /// gradient of continued_constraint(), which adds H_ab (v_b - c_b) for a free a and a clamped
+  /// b: measured on perturbed set p4, estimator 1, the frozen gradient tracks better (symmetric
+  /// pitch RMSE 8.6 against 14.2 mrad; docs/estimator.md, "Robustness").
   void strut_rates(const StateVec& x, ModelDerivatives* out, bool jacobians = false,
                    StrutKinematics kinematics = StrutKinematics::kMotionRatio,
-                   double gradient_extent = 0.0) const;
+                   double extent = 0.0) const;
+
+  /// f*_i at ride coordinates z, continued linearly beyond the box of `extent` times
+  /// constraint_domain (extent > 0): each variable of v is clamped to the box, c = clamp(v), and
+  /// f(v) = f*(c) + grad f*(c) . (v - c), so far outside its fit f* grows linearly with the
+  /// slope it has at the box's face instead of as the fitted quadratic, whose gradient there can
+  /// take any value. C1 across the face. extent 0 (or an unknown domain): the fitted quadratic.
+  ConstraintValue continued_constraint(int corner, const Vec7& z, double extent = 0.0) const;
 
   /// f*: the strut length the constraint implies at ride coordinates z [m] (eq. 61), and
-  /// optionally its gradient with respect to z (7).
-  double constraint_strut_length(int corner, const Vec7& z, Vec7* gradient = nullptr) const;
+  /// optionally its gradient with respect to z (7); continued beyond `extent` as
+  /// continued_constraint() says (0: the fitted quadratic everywhere).
+  double constraint_strut_length(int corner, const Vec7& z, Vec7* gradient = nullptr,
+                                 double extent = 0.0) const;
 
   /// A state at rest at static equilibrium on a flat road.
   StateVec static_state() const;

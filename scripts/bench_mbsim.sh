@@ -1,17 +1,24 @@
 #!/usr/bin/env bash
-# Benchmark of `mbsim generate`: Google Benchmark figures for one run (real-time factor per
-# core), then the whole 72-run paper dataset with --jobs $JOBS (default 2) timed by
-# /usr/bin/time -v (wall time, peak memory). Writes into a temporary folder; prints a summary.
-#
-#   [BUILD_DIR=build] [JOBS=2] scripts/bench_mbsim.sh
+# Benchmark of `mbsim generate`. What it measures and how to run it: usage() below
+# (scripts/bench_mbsim.sh --help prints it).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 # shellcheck source-path=SCRIPTDIR source=lib/common.sh
 source "$root/scripts/lib/common.sh"
 readonly TAG=bench_mbsim
+
+usage() {
+  cat <<'EOF'
+Benchmark of `mbsim generate`: Google Benchmark figures for one run (real-time factor per
+core), then the whole 72-run paper dataset with --jobs $JOBS (default 2) timed by
+/usr/bin/time -v (wall time, peak memory). Writes into a temporary folder; prints a summary.
+
+  [BUILD_DIR=build] [JOBS=2] scripts/bench_mbsim.sh
+EOF
+}
 case "${1-}" in
   "") ;;
-  -h | --help) sed -n '2,6p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  -h | --help) usage; exit 0 ;;
   *) rs_usage_die "$TAG" "unknown argument '$1' (it takes none: BUILD_DIR and JOBS come from the environment)" ;;
 esac
 build=${BUILD_DIR:-$root/build}

@@ -1,25 +1,7 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets of fuzz/ with clang in build-fuzz/ and runs each for a bounded
-# time (docs/testing.md, "Fuzzing").
-#
-#   scripts/fuzz.sh [--seconds N] [--jobs N] [--targets "a b ..."] [--no-build] [--replay-only]
-#
-#   --seconds N     fuzzing time per target (libFuzzer -max_total_time), default 60
-#   --jobs N        parallel fuzzing processes per target (libFuzzer -fork=N), default 1
-#   --targets LIST  only these targets (names without the fuzz_ prefix), default all
-#   --no-build      use the binaries already in build-fuzz/
-#   --replay-only   do not fuzz: only run the kept crashes again (after a fix)
-#
-# Environment: BUILD_DIR (default <repo>/build-fuzz), CC / CXX (default clang / clang++),
-# BUILD_JOBS (default 2), FUZZ_TIMEOUT (seconds per input before it counts as a hang, default
-# 10), FUZZ_RSS_MB (memory limit, default 2048).
-#
-# Corpora grow in $BUILD_DIR/corpus/<target>/ (seeded from fuzz/corpus/<target>/, the shipped
-# configs/*.yaml, scenarios/*.yaml, models/*.yaml if present, and HDF5 files fuzz_make_seeds
-# writes); they are kept between runs. Every input that crashes, leaks, hangs or runs out of
-# memory is kept in fuzz/crashes/<target>/ (git-ignored). At the end every kept input is run
-# again: the script exits 1 if any still fails or a log shows HDF5 printing its error stack
-# ("HDF5-DIAG"), 2 on a usage or build error, 0 otherwise.
+# Builds the libFuzzer targets of fuzz/ with clang and runs each for a bounded time
+# (docs/testing.md, "Fuzzing"). Options, environment and exit status: usage() below
+# (scripts/fuzz.sh --help prints it).
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -42,8 +24,30 @@ REPLAY_ONLY=0
 source "$ROOT/scripts/lib/common.sh"
 readonly TAG=fuzz.sh
 
-usage() {  # the header comment above, without the shebang and the code
-  sed -n '2,22p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+usage() {
+  cat <<'EOF'
+Builds the libFuzzer targets of fuzz/ with clang in build-fuzz/ and runs each for a bounded
+time (docs/testing.md, "Fuzzing").
+
+  scripts/fuzz.sh [--seconds N] [--jobs N] [--targets "a b ..."] [--no-build] [--replay-only]
+
+  --seconds N     fuzzing time per target (libFuzzer -max_total_time), default 60
+  --jobs N        parallel fuzzing processes per target (libFuzzer -fork=N), default 1
+  --targets LIST  only these targets (names without the fuzz_ prefix), default all
+  --no-build      use the binaries already in build-fuzz/
+  --replay-only   do not fuzz: only run the kept crashes again (after a fix)
+
+Environment: BUILD_DIR (default <repo>/build-fuzz), CC / CXX (default clang / clang++),
+BUILD_JOBS (default 2), FUZZ_TIMEOUT (seconds per input before it counts as a hang, default
+10), FUZZ_RSS_MB (memory limit, default 2048).
+
+Corpora grow in $BUILD_DIR/corpus/<target>/ (seeded from fuzz/corpus/<target>/, the shipped
+configs/*.yaml, scenarios/*.yaml, models/*.yaml if present, and HDF5 files fuzz_make_seeds
+writes); they are kept between runs. Every input that crashes, leaks, hangs or runs out of
+memory is kept in fuzz/crashes/<target>/ (git-ignored). At the end every kept input is run
+again: the script exits 1 if any still fails or a log shows HDF5 printing its error stack
+("HDF5-DIAG"), 2 on a usage or build error, 0 otherwise.
+EOF
 }
 while (($#)); do
   case $1 in

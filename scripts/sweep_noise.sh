@@ -1,14 +1,6 @@
 #!/usr/bin/env bash
-# Sensor-noise sweep (paper section 5.4, Tables 14-16): both estimators with 0.5 and 0.25 of the
-# IMU noise, estimator 2 with 0.5 and 0.25 of the deflection noise. ekf-run regenerates the
-# measured signals from the clean ones with the scaled noise and scales R to match.
-#
-#   scripts/sweep_noise.sh [options]
-#
-# Writes <results>/noise/<imu|deflection>-<scale>/<estimator>/<id>.h5 (states only), then
-# `evaluate report` puts them in Tables 14-16. Six jobs, run by GNU parallel with --joblog and
-# --resume: an interrupted sweep skips the jobs that finished (and ekf-run inside a job skips
-# the runs that finished). The job list is <results>/sweeps/noise/jobs.txt (docs/sweeps.md).
+# Sensor-noise sweep (paper section 5.4, Tables 14-16). What it does, what it writes and its
+# options: usage() below (scripts/sweep_noise.sh --help prints it).
 set -euo pipefail
 
 # shellcheck source-path=SCRIPTDIR source=lib/common.sh
@@ -17,8 +9,24 @@ source "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")/lib/common.sh"
 source "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")/lib/sweep.sh"
 readonly TAG=sweep_noise.sh
 
+usage() {
+  # shellcheck disable=SC2119  # no options of its own: only the common ones
+  rs_sweep_help <<'EOF'
+Sensor-noise sweep (paper section 5.4, Tables 14-16): both estimators with 0.5 and 0.25 of the
+IMU noise, estimator 2 with 0.5 and 0.25 of the deflection noise. ekf-run regenerates the
+measured signals from the clean ones with the scaled noise and scales R to match.
+
+  scripts/sweep_noise.sh [options]
+
+Writes <results>/noise/<imu|deflection>-<scale>/<estimator>/<id>.h5 (states only), then
+`evaluate report` puts them in Tables 14-16. Six jobs, run by GNU parallel with --joblog and
+--resume: an interrupted sweep skips the jobs that finished (and ekf-run inside a job skips
+the runs that finished). The job list is <results>/sweeps/noise/jobs.txt (docs/sweeps.md).
+EOF
+}
+
 if ! rs_sweep_parse_args "${TAG}" "$@"; then
-  rs_sweep_help "$0" 11
+  usage
   exit 0
 fi
 cd "$(rs_repo_root)"

@@ -1,18 +1,6 @@
 #!/usr/bin/env bash
-# Parameter-perturbation sweep (paper section 5.2, Tables 12-13): 5 seeded perturbed vehicles
-# (masses and inertias x U(0.9, 1.1), stiffness and damping x U(0.85, 1.15), hardpoints
-# + N(0, 0.01 m); `mbsim perturb`), the estimator's reduced model re-fitted from each
-# (`fitmodel fit`) and both estimators run with it against the NOMINAL reference data, with the
-# nominal tuning (the filter designer tuned on the model they believed in; --tuning another).
-#
-#   scripts/sweep_perturbation.sh [--sets N] [--seed S] [options]
-#
-# Writes <models>/perturbed/vehicle_p<k>.yaml, <models>/perturbed/reduced_p<k>.yaml and
-# <results>/perturbation/p<k>/<estimator>/<id>.h5 (states only); `evaluate report` pools the
-# runs of p1-p5 into Tables 12-13 (RMSE relative to the steady state) and those of p6 and up
-# apart. Set k depends only on the seed and k, so --sets 25 (reproduce.sh) keeps p1-p5 as with
-# --sets 5. One job per set, run by GNU parallel with --joblog/--resume; job list
-# <results>/sweeps/perturbation/jobs.txt.
+# Parameter-perturbation sweep (paper section 5.2, Tables 12-13). What it does, what it writes
+# and its options: usage() below (scripts/sweep_perturbation.sh --help prints it).
 set -euo pipefail
 
 # shellcheck source-path=SCRIPTDIR source=lib/common.sh
@@ -20,6 +8,27 @@ source "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")/lib/common.sh"
 # shellcheck source-path=SCRIPTDIR source=lib/sweep.sh
 source "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")/lib/sweep.sh"
 readonly TAG=sweep_perturbation.sh
+
+usage() {
+  rs_sweep_help "--sets N        perturbed vehicles (default 5)" \
+    "--seed S        seed of the perturbations (default 2026)" \
+    "--vehicle FILE  nominal vehicle (default configs/vehicle.yaml)" <<'EOF'
+Parameter-perturbation sweep (paper section 5.2, Tables 12-13): 5 seeded perturbed vehicles
+(masses and inertias x U(0.9, 1.1), stiffness and damping x U(0.85, 1.15), hardpoints
++ N(0, 0.01 m); `mbsim perturb`), the estimator's reduced model re-fitted from each
+(`fitmodel fit`) and both estimators run with it against the NOMINAL reference data, with the
+nominal tuning (the filter designer tuned on the model they believed in; --tuning another).
+
+  scripts/sweep_perturbation.sh [--sets N] [--seed S] [options]
+
+Writes <models>/perturbed/vehicle_p<k>.yaml, <models>/perturbed/reduced_p<k>.yaml and
+<results>/perturbation/p<k>/<estimator>/<id>.h5 (states only); `evaluate report` pools the
+runs of p1-p5 into Tables 12-13 (RMSE relative to the steady state) and those of p6 and up
+apart. Set k depends only on the seed and k, so --sets 25 (reproduce.sh) keeps p1-p5 as with
+--sets 5. One job per set, run by GNU parallel with --joblog/--resume; job list
+<results>/sweeps/perturbation/jobs.txt.
+EOF
+}
 
 sets=5
 seed=2026
@@ -35,9 +44,7 @@ while (($# > 0)); do
   shift
 done
 if ! rs_sweep_parse_args "${TAG}" "${args[@]+"${args[@]}"}"; then
-  rs_sweep_help "$0" 15 "--sets N        perturbed vehicles (default 5)" \
-    "--seed S        seed of the perturbations (default 2026)" \
-    "--vehicle FILE  nominal vehicle (default configs/vehicle.yaml)"
+  usage
   exit 0
 fi
 rs_require_positive_int "${TAG}" --sets "${sets}"

@@ -1,16 +1,6 @@
 #!/usr/bin/env bash
-# Filter-tuning sweep (paper section 5.3, Figs. 16-18): the estimator re-run with one tuning
-# entry changed at a time, every other entry as tuneq left it:
-#   contact_rate_variance  sigma^2(zr_dot), Q of the contact-point rates [m^2/s^2]  (Figs. 16-17)
-#   zr_variance            R of the contact-height dummies [m^2]                    (Fig. 18)
-#   zcg_variance           R of the z_CG dummy [m^2]
-#
-#   scripts/sweep_tuning.sh [--estimator imu|imu+deflection|both] [options]
-#
-# Writes <results>/tuning/<entry>-<value>/<estimator>/<id>.h5 (states only); `evaluate report`
-# tabulates the mean RMSE per setting (tables/tuning_sensitivity.csv) and
-# scripts/plot_tuning.py draws it. Estimator 1 by default, as in the paper. GNU parallel with
-# --joblog/--resume; job list <results>/sweeps/tuning/jobs.txt (docs/sweeps.md).
+# Filter-tuning sweep (paper section 5.3, Figs. 16-18). What it does, what it writes and its
+# options: usage() below (scripts/sweep_tuning.sh --help prints it).
 set -euo pipefail
 
 # shellcheck source-path=SCRIPTDIR source=lib/common.sh
@@ -18,6 +8,23 @@ source "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")/lib/common.sh"
 # shellcheck source-path=SCRIPTDIR source=lib/sweep.sh
 source "$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")/lib/sweep.sh"
 readonly TAG=sweep_tuning.sh
+
+usage() {
+  rs_sweep_help "--estimator E   imu (default), imu+deflection or both" <<'EOF'
+Filter-tuning sweep (paper section 5.3, Figs. 16-18): the estimator re-run with one tuning
+entry changed at a time, every other entry as tuneq left it:
+  contact_rate_variance  sigma^2(zr_dot), Q of the contact-point rates [m^2/s^2]  (Figs. 16-17)
+  zr_variance            R of the contact-height dummies [m^2]                    (Fig. 18)
+  zcg_variance           R of the z_CG dummy [m^2]
+
+  scripts/sweep_tuning.sh [--estimator imu|imu+deflection|both] [options]
+
+Writes <results>/tuning/<entry>-<value>/<estimator>/<id>.h5 (states only); `evaluate report`
+tabulates the mean RMSE per setting (tables/tuning_sensitivity.csv) and
+scripts/plot_tuning.py draws it. Estimator 1 by default, as in the paper. GNU parallel with
+--joblog/--resume; job list <results>/sweeps/tuning/jobs.txt (docs/sweeps.md).
+EOF
+}
 
 estimator=imu
 args=()
@@ -29,7 +36,7 @@ while (($# > 0)); do
   shift
 done
 if ! rs_sweep_parse_args "${TAG}" "${args[@]+"${args[@]}"}"; then
-  rs_sweep_help "$0" 14 "--estimator E   imu (default), imu+deflection or both"
+  usage
   exit 0
 fi
 case "${estimator}" in

@@ -38,12 +38,10 @@ rs_sweep_usage() {
 EOF
 }
 
-# rs_sweep_help <script> <last line of its header comment> [option line...]: the help of a sweep
-# script: its header comment, its own options, then the common ones.
+# rs_sweep_help [option line...] <<'EOF' ... EOF: the help of a sweep script: its description
+# (the heredoc on stdin), its own options, then the common ones.
 rs_sweep_help() {
-  local script="$1" last="$2"
-  shift 2
-  sed -n "2,${last}p" "${script}" | sed 's/^# \{0,1\}//'
+  cat
   echo "options:"
   (($# == 0)) || printf '  %s\n' "$@"
   rs_sweep_usage

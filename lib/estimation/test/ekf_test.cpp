@@ -6,6 +6,7 @@
 
 #include "estimation/kalman_update.h"
 #include "math/random.h"
+#include "math/test/jacobian_expect.h"
 #include "paper_model.h"
 
 namespace ridesense::estimation {
@@ -13,6 +14,8 @@ namespace {
 
 using reduced::StateIndex;
 using reduced::StateVec;
+
+constexpr double kFdRelTol = 1e-6;  // math::check_jacobian's error (scale 1) of A and H
 
 TEST(KalmanUpdate, JosephFormEqualsTheTextbookUpdateForTheOptimalGain) {
   math::NormalStream rng(11);
@@ -91,20 +94,14 @@ class EkfModelTest : public ::testing::Test {
   }
   static void TearDownTestSuite() { delete model_; }
   static StateVec moving_state() { return test_support::moving_state_of(*model_); }
-  /// The largest relative difference between the columns of `a` and central differences of
-  /// propagate() at x with step h.
-  static double worst_time_update_error(const StateVec& x, const StateMat& a, double h,
-                                        const FilterVariant& variant = FilterVariant{}) {
-    double worst = 0;
-    for (int c = 0; c < reduced::kStateSize; ++c) {
-      StateVec xp = x, xm = x;
-      xp[c] += h;
-      xm[c] -= h;
-      const StateVec fd = (propagate(*model_, xp, 1e-3, nullptr, nullptr, variant) -
-                           propagate(*model_, xm, 1e-3, nullptr, nullptr, variant)) / (2 * h);
-      worst = std::max(worst, (fd - a.col(c)).norm() / std::max(1.0, a.col(c).norm()));
-    }
-    return worst;
+  /// math::check_jacobian of propagate() at x against its Jacobian `a`.
+  static math::JacobianCheckResult check_time_update(const StateVec& x, const StateMat& a,
+                                                     const FilterVariant& variant = FilterVariant{}) {
+    return math::check_jacobian(
+        [&](const Eigen::VectorXd& xv) -> Eigen::VectorXd {
+          return propagate(*model_, xv, 1e-3, nullptr, nullptr, variant);
+        },
+        x, a, {1.0, kFdRelTol});
   }
   static reduced::ReducedModel* model_;
 };
@@ -114,9 +111,9 @@ TEST_F(EkfModelTest, TimeUpdateJacobianEqualsCentralDifferences) {
   const StateVec x = moving_state();
   StateMat a;
   propagate(*model_, x, 1e-3, &a);
-  const double worst = worst_time_update_error(x, a, 1e-6);
-  RecordProperty("max_relative_error", std::to_string(worst));
-  EXPECT_LT(worst, 1e-6);
+  const math::JacobianCheckResult check = check_time_update(x, a);
+  math::record_jacobian_error(check);
+  EXPECT_TRUE(math::jacobian_matches(check));
 }
 
 // The ridesense variant's time update: the constraint-gradient strut kinematics (its d/dz term is
@@ -134,8 +131,9 @@ TEST_F(EkfModelTest, RidesenseTimeUpdateJacobianEqualsCentralDifferences) {
     propagate(*model_, x, 1e-3, &a, &factors, variant);
     EXPECT_EQ(factors.road_held[1], airborne);
     EXPECT_FALSE(factors.road_held[0]);
-    const double worst = worst_time_update_error(x, a, 1e-7, variant);
-    EXPECT_LT(worst, 1e-6) << (airborne ? "airborne" : "in contact");
+    const math::JacobianCheckResult check = check_time_update(x, a, variant);
+    math::record_jacobian_error(check, airborne ? "max_relative_error_airborne" : "max_relative_error_in_contact");
+    EXPECT_TRUE(math::jacobian_matches(check)) << (airborne ? "airborne" : "in contact");
     // The constraint-gradient f_c differs from eqs. 43-47 (else the variant would change nothing).
     StateMat a_paper;
     propagate(*model_, x, 1e-3, &a_paper);
@@ -249,7 +247,9 @@ TEST_F(EkfModelTest, ConstraintGradientIsFrozenBeyondItsExtentAndItsJacobianStay
   for (int i = 1; i < 4; ++i) EXPECT_EQ(d.dl_dot[i], free.dl_dot[i]);  // other corners inside
   StateMat a;
   propagate(*model_, x, 1e-3, &a, nullptr, ridesense);
-  EXPECT_LT(worst_time_update_error(x, a, 1e-7, ridesense), 1e-6);
+  const math::JacobianCheckResult check = check_time_update(x, a, ridesense);
+  math::record_jacobian_error(check);
+  EXPECT_TRUE(math::jacobian_matches(check));
   // Inside the extent: the same bits as without it.
   const StateVec inside = moving_state();
   StateMat a1, a2;
@@ -283,19 +283,15 @@ TEST_F(EkfModelTest, MeasurementJacobianEqualsCentralDifferences) {
   MeasJac hj;
   measure(*model_, set, 9.81, x, &h, &hj);
   ASSERT_EQ(h.size(), 17);
-  double worst = 0;
-  for (int c = 0; c < reduced::kStateSize; ++c) {
-    StateVec xp = x, xm = x;
-    xp[c] += 1e-6;
-    xm[c] -= 1e-6;
-    MeasVec hp, hm;
-    measure(*model_, set, 9.81, xp, &hp, nullptr);
-    measure(*model_, set, 9.81, xm, &hm, nullptr);
-    const MeasVec fd = (hp - hm) / 2e-6;
-    worst = std::max(worst, (fd - hj.col(c)).norm() / std::max(1.0, hj.col(c).norm()));
-  }
-  RecordProperty("max_relative_error", std::to_string(worst));
-  EXPECT_LT(worst, 1e-6);
+  const math::JacobianCheckResult check = math::check_jacobian(
+      [&](const Eigen::VectorXd& xv) -> Eigen::VectorXd {
+        MeasVec hv;
+        measure(*model_, set, 9.81, xv, &hv, nullptr);
+        return hv;
+      },
+      x, hj, {1.0, kFdRelTol});
+  math::record_jacobian_error(check);
+  EXPECT_TRUE(math::jacobian_matches(check));
   // At rest the accelerometer reads g along the body z axis of the tilted chassis.
   MeasVec h0;
   measure(*model_, set, 9.81, model_->static_state(), &h0, nullptr);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "math/random.h"
+#include "math/test/jacobian_expect.h"
 
 namespace ridesense::math {
 namespace {
@@ -79,19 +80,27 @@ TEST(MultiQuadratic, GradientAndHessianEqualCentralDifferences) {
   const std::array<double, 4> v = {0.02, -0.01, 0.015, 0.05};
   const auto g = p.gradient(v);
   const auto h = p.hessian();
-  const double step = 1e-4;
-  for (int i = 0; i < 4; ++i) {
-    std::array<double, 4> vp = v, vm = v;
-    vp[i] += step;
-    vm[i] -= step;
-    // A quadratic's central difference is exact up to rounding.
-    EXPECT_NEAR(g[i], (p(vp) - p(vm)) / (2 * step), 1e-9) << i;
-    const auto gp = p.gradient(vp), gm = p.gradient(vm);
-    for (int j = 0; j < 4; ++j) {
-      EXPECT_NEAR(h[j * 4 + i], (gp[j] - gm[j]) / (2 * step), 1e-9) << i << "," << j;
-      EXPECT_EQ(h[i * 4 + j], h[j * 4 + i]);
-    }
-  }
+  using Vector4 = Eigen::Matrix<double, 4, 1>;
+  auto as_array = [](const Eigen::VectorXd& x) { return std::array<double, 4>{x[0], x[1], x[2], x[3]}; };
+  // A quadratic's central difference is exact up to rounding.
+  const JacobianCheckOptions exact{1.0, 1e-9};
+  const JacobianCheckResult gradient = check_jacobian(
+      [&](const Eigen::VectorXd& x) { return Eigen::VectorXd::Constant(1, p(as_array(x))); },
+      Eigen::Map<const Vector4>(v.data()), Eigen::Map<const Vector4>(g.data()).transpose(), exact);
+  record_jacobian_error(gradient, "gradient_max_error");
+  EXPECT_TRUE(jacobian_matches(gradient));
+  // The Hessian is the Jacobian of the gradient: H(j, i) = d g_j / d v_i.
+  const JacobianCheckResult hessian = check_jacobian(
+      [&](const Eigen::VectorXd& x) {
+        const std::array<double, 4> gx = p.gradient(as_array(x));
+        return Eigen::VectorXd(Eigen::Map<const Vector4>(gx.data()));
+      },
+      Eigen::Map<const Vector4>(v.data()), Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(h.data()),
+      exact);
+  record_jacobian_error(hessian, "hessian_max_error");
+  EXPECT_TRUE(jacobian_matches(hessian));
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) EXPECT_EQ(h[i * 4 + j], h[j * 4 + i]) << i << "," << j;
   // The square terms count twice on the diagonal: d^2 (c v0^2) / d v0^2 = 2 c.
   MultiQuadratic<4> square;
   square.c[1 + 4] = 3.0;  // v0 v0

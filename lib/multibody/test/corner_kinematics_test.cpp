@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "math/test/jacobian_expect.h"
 #include "multibody/vehicle_model.h"
 #include "paper_vehicle.h"
 
@@ -9,7 +10,7 @@ namespace ridesense::multibody {
 namespace {
 
 constexpr double kResidualTol = 1e-12;  // [m]
-constexpr double kFdRelTol = 1e-6;      // relative error of a Jacobian against central differences
+constexpr double kFdRelTol = 1e-6;      // math::check_jacobian's error (scale 1) against central differences
 
 class CornerKinematics : public ::testing::TestWithParam<int> {
  protected:
@@ -50,24 +51,16 @@ TEST_P(CornerKinematics, JacobiansEqualCentralDifferences) {
   CornerJac phi_x;
   DrivingJac phi_p;
   corner_constraint_jacobians(geometry(), x, p, &phi_x, &phi_p);
-  const double h = 1e-6;
-  double worst = 0.0;
-  for (int k = 0; k < kCornerCoords; ++k) {
-    CornerVec xp = x, xm = x;
-    xp[k] += h;
-    xm[k] -= h;
-    const CornerVec fd = (corner_constraints(geometry(), xp, p) - corner_constraints(geometry(), xm, p)) / (2 * h);
-    worst = std::max(worst, (fd - phi_x.col(k)).norm() / std::max(1.0, phi_x.col(k).norm()));
-  }
-  for (int k = 0; k < kCornerDriving; ++k) {
-    DrivingVec pp = p, pm = p;
-    pp[k] += h;
-    pm[k] -= h;
-    const CornerVec fd = (corner_constraints(geometry(), x, pp) - corner_constraints(geometry(), x, pm)) / (2 * h);
-    worst = std::max(worst, (fd - phi_p.col(k)).norm() / std::max(1.0, phi_p.col(k).norm()));
-  }
-  RecordProperty("max_relative_error", std::to_string(worst));
-  EXPECT_LT(worst, kFdRelTol);
+  const math::JacobianCheckResult wrt_x = math::check_jacobian(
+      [&](const Eigen::VectorXd& xv) -> Eigen::VectorXd { return corner_constraints(geometry(), xv, p); }, x,
+      phi_x, {1.0, kFdRelTol});
+  const math::JacobianCheckResult wrt_p = math::check_jacobian(
+      [&](const Eigen::VectorXd& pv) -> Eigen::VectorXd { return corner_constraints(geometry(), x, pv); }, p,
+      phi_p, {1.0, kFdRelTol});
+  math::record_jacobian_error(wrt_x, "max_relative_error_phi_x");
+  math::record_jacobian_error(wrt_p, "max_relative_error_phi_p");
+  EXPECT_TRUE(math::jacobian_matches(wrt_x)) << "Phi_x";
+  EXPECT_TRUE(math::jacobian_matches(wrt_p)) << "Phi_p";
 }
 
 TEST_P(CornerKinematics, AccelerationBiasIsTheSecondDerivativeAlongAStraightPath) {

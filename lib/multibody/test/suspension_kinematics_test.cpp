@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "math/test/jacobian_expect.h"
 #include "multibody/chassis_kinematics.h"
 #include "multibody/static_equilibrium.h"
 #include "paper_vehicle.h"
@@ -14,8 +15,9 @@ namespace ridesense::multibody {
 namespace {
 
 constexpr double kLengthTol = 1e-12;      // [m] position problem solved to ~1e-13 m
-constexpr double kFdRelTol = 1e-6;        // central difference vs R matrix
-constexpr double kFdStep = 1e-4;          // [m] travel step of the central difference
+constexpr double kFdRelTol = 1e-6;        // central difference vs R matrix (math::check_jacobian)
+constexpr double kFdScale = 0.1;          // below every |d dl / d travel|: a purely relative error
+constexpr double kSecondPoint = 0.01;     // [m] from the first point of a two-point sweep
 constexpr double kIdentityTol = 1e-9;     // eq. 26 and M M^-1 = I
 constexpr double kSymmetryRelTol = 1e-12; // M symmetric up to round-off
 constexpr double kTravel = 0.05;          // [m] +-5 cm sweep
@@ -49,24 +51,32 @@ TEST_F(SuspensionKinematicsTest, ZeroTravelIsTheStaticEquilibrium) {
 
 TEST_F(SuspensionKinematicsTest, MotionRatioIsTheFiniteDifferenceOfStrutLengthOverTravel) {
   ASSERT_TRUE(equilibrium_.converged);
-  double worst_fd = 0.0, worst_eq26 = 0.0;
+  // The sweep's first point at `travel` (a sweep has at least two points; the first does not
+  // depend on the second: see sweep_corner_travel).
+  auto point_at = [&](int corner, double travel) {
+    return sweep_corner_travel(model_, equilibrium_, corner, travel, travel + kSecondPoint, 2).front();
+  };
+  math::JacobianCheckResult worst_fd;
+  worst_fd.worst.error = -1.0;
+  double worst_eq26 = 0.0;
   for (int i = 0; i < 4; ++i) {
     for (double t0 : {-0.06, -0.02, 0.0, 0.03, 0.06}) {
-      const auto sweep =
-          sweep_corner_travel(model_, equilibrium_, i, t0 - kFdStep, t0 + kFdStep, 3);
-      const CornerTravelPoint& mid = sweep[1];
-      const double fd = (sweep[2].strut_length - sweep[0].strut_length) / (2.0 * kFdStep);
-      const double rel = std::abs(fd - mid.wheel_rate_ratio) / std::abs(mid.wheel_rate_ratio);
-      worst_fd = std::max(worst_fd, rel);
-      EXPECT_LT(rel, kFdRelTol) << "corner " << i << " travel " << t0;
+      const CornerTravelPoint mid = point_at(i, t0);
+      ASSERT_GT(std::abs(mid.wheel_rate_ratio), kFdScale) << "corner " << i << " travel " << t0;
+      const math::JacobianCheckResult check = math::check_jacobian(
+          [&](const Eigen::VectorXd& t) { return Eigen::VectorXd::Constant(1, point_at(i, t[0]).strut_length); },
+          Eigen::VectorXd::Constant(1, t0), Eigen::MatrixXd::Constant(1, 1, mid.wheel_rate_ratio),
+          {kFdScale, kFdRelTol});
+      if (check.worst.error > worst_fd.worst.error) worst_fd = check;
+      EXPECT_TRUE(math::jacobian_matches(check)) << "corner " << i << " travel " << t0;
       // eq. 26: with the attitude fixed, moving the wheel up is moving the chassis down.
       const double eq26 = std::abs(mid.wheel_rate_ratio + mid.motion_ratio);
       worst_eq26 = std::max(worst_eq26, eq26);
       EXPECT_LT(eq26, kIdentityTol) << "corner " << i << " travel " << t0;
-      EXPECT_NEAR(-fd, mid.motion_ratio, kFdRelTol * std::abs(mid.motion_ratio));
+      EXPECT_NEAR(-check.numeric(0, 0), mid.motion_ratio, kFdRelTol * std::abs(mid.motion_ratio));
     }
   }
-  RecordProperty("max_fd_relative_error", std::to_string(worst_fd));
+  math::record_jacobian_error(worst_fd, "max_fd_relative_error");
   RecordProperty("max_eq26_error", std::to_string(worst_eq26));
 }
 

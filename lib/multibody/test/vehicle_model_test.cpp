@@ -1,8 +1,11 @@
 #include "multibody/vehicle_model.h"
 
+#include <limits>
+
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include "math/test/jacobian_expect.h"
 #include "multibody/static_equilibrium.h"
 #include "paper_vehicle.h"
 
@@ -10,7 +13,8 @@ namespace ridesense::multibody {
 namespace {
 
 constexpr double kForceTol = 1e-6;  // [N] static equilibrium residual (SPEC section 3)
-constexpr double kFdRelTol = 1e-6;
+constexpr double kFdRelTol = 1e-6;  // math::check_jacobian's error (scale 1)
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();  // a failed evaluation
 const std::array<vehicle::ContactInput, 4> kFlat{};
 
 class VehicleModelTest : public ::testing::Test {
@@ -76,26 +80,19 @@ TEST_F(VehicleModelTest, VelocityProblemEqualsFiniteDifferenceOfThePositionProbl
   GenVec z, z_dot;
   moving_state(&z, &z_dot);
   ASSERT_EQ(evaluate(model_, data_, z, z_dot, kFlat, EvaluationLevel::kVelocity), EvaluationStatus::kOk);
-  std::array<CornerR, 4> r;
-  for (int i = 0; i < 4; ++i) r[i] = data_.corners[i].r;
-  const double h = 1e-6;
-  double worst = 0.0;
-  for (int j = 0; j < kDof; ++j) {
-    GenVec zp = z, zm = z;
-    zp[j] += h;
-    zm[j] -= h;
-    std::array<CornerVec, 4> xp, xm;
-    ASSERT_EQ(evaluate(model_, data_, zp, z_dot, kFlat, EvaluationLevel::kPosition), EvaluationStatus::kOk);
-    for (int i = 0; i < 4; ++i) xp[i] = data_.corners[i].x;
-    ASSERT_EQ(evaluate(model_, data_, zm, z_dot, kFlat, EvaluationLevel::kPosition), EvaluationStatus::kOk);
-    for (int i = 0; i < 4; ++i) xm[i] = data_.corners[i].x;
-    for (int i = 0; i < 4; ++i) {
-      const CornerVec fd = (xp[i] - xm[i]) / (2 * h);
-      worst = std::max(worst, (fd - r[i].col(j)).norm() / std::max(1.0, r[i].col(j).norm()));
-    }
-  }
-  RecordProperty("max_relative_error", std::to_string(worst));
-  EXPECT_LT(worst, kFdRelTol);
+  // R_i = d x_i / d z, the four corners stacked (4 x 18 rows).
+  Eigen::MatrixXd r(4 * kCornerCoords, kDof);
+  for (int i = 0; i < 4; ++i) r.middleRows(i * kCornerCoords, kCornerCoords) = data_.corners[i].r;
+  const math::JacobianCheckResult check = math::check_jacobian(
+      [&](const Eigen::VectorXd& zv) {
+        Eigen::VectorXd x = Eigen::VectorXd::Constant(4 * kCornerCoords, kNaN);  // NaN if it fails
+        if (evaluate(model_, data_, zv, z_dot, kFlat, EvaluationLevel::kPosition) == EvaluationStatus::kOk)
+          for (int i = 0; i < 4; ++i) x.segment(i * kCornerCoords, kCornerCoords) = data_.corners[i].x;
+        return x;
+      },
+      z, r, {1.0, kFdRelTol});
+  math::record_jacobian_error(check);
+  EXPECT_TRUE(math::jacobian_matches(check));
 }
 
 TEST_F(VehicleModelTest, MotionRatioAtDesignEqualsFiniteDifference) {
@@ -104,46 +101,46 @@ TEST_F(VehicleModelTest, MotionRatioAtDesignEqualsFiniteDifference) {
   for (int i = 0; i < 4; ++i) z[Coord::wheel_z(i)] = model_.corner(i).design_wheel_height;
   data_.reset(model_);
   ASSERT_EQ(evaluate(model_, data_, z, GenVec::Zero(), kFlat, EvaluationLevel::kVelocity), EvaluationStatus::kOk);
-  std::array<double, 4> ratio;
-  for (int i = 0; i < 4; ++i) ratio[i] = data_.corners[i].r(CornerIndex::kDl, Coord::kZ);
-  const double h = 1e-6;
-  GenVec zp = z, zm = z;
-  zp[Coord::kZ] += h;
-  zm[Coord::kZ] -= h;
-  std::array<double, 4> lp, lm;
-  ASSERT_EQ(evaluate(model_, data_, zp, GenVec::Zero(), kFlat, EvaluationLevel::kPosition), EvaluationStatus::kOk);
-  for (int i = 0; i < 4; ++i) lp[i] = data_.corners[i].strut_length;
-  ASSERT_EQ(evaluate(model_, data_, zm, GenVec::Zero(), kFlat, EvaluationLevel::kPosition), EvaluationStatus::kOk);
-  for (int i = 0; i < 4; ++i) lm[i] = data_.corners[i].strut_length;
+  Eigen::MatrixXd ratio(4, 1);
+  for (int i = 0; i < 4; ++i) ratio(i, 0) = data_.corners[i].r(CornerIndex::kDl, Coord::kZ);
+  // d dl_i / d z_CG with the wheels held, purely relative: the scale is below every ratio.
+  const math::JacobianCheckResult check = math::check_jacobian(
+      [&](const Eigen::VectorXd& z_cg) {
+        GenVec zv = z;
+        zv[Coord::kZ] = z_cg[0];
+        Eigen::VectorXd lengths = Eigen::VectorXd::Constant(4, kNaN);
+        if (evaluate(model_, data_, zv, GenVec::Zero(), kFlat, EvaluationLevel::kPosition) == EvaluationStatus::kOk)
+          for (int i = 0; i < 4; ++i) lengths[i] = data_.corners[i].strut_length;
+        return lengths;
+      },
+      z.segment<1>(Coord::kZ), ratio, {0.3, 1e-8});
+  math::record_jacobian_error(check);
+  EXPECT_TRUE(math::jacobian_matches(check));
   for (int i = 0; i < 4; ++i) {
-    const double fd = (lp[i] - lm[i]) / (2 * h);
-    EXPECT_NEAR(ratio[i], fd, 1e-8 * std::abs(fd)) << vehicle::kCornerNames[i];
-    EXPECT_GT(ratio[i], 0.3);  // chassis up with wheel held: strut extends
-    EXPECT_LT(ratio[i], 0.8);
+    EXPECT_GT(ratio(i, 0), 0.3) << vehicle::kCornerNames[i];  // chassis up with wheel held: strut extends
+    EXPECT_LT(ratio(i, 0), 0.8);
   }
-  EXPECT_DOUBLE_EQ(ratio[0], ratio[1]);
+  EXPECT_DOUBLE_EQ(ratio(0, 0), ratio(1, 0));
 }
 
 TEST_F(VehicleModelTest, AccelerationProblemEqualsFiniteDifferenceOfTheVelocityProblem) {
-  // R_dot z_dot = d/ds [R(z + s z_dot) z_dot] at s = 0.
+  // R_dot z_dot = d/ds [R(z + s z_dot) z_dot] at s = 0: a Jacobian with one column.
   GenVec z, z_dot;
   moving_state(&z, &z_dot);
   ASSERT_EQ(evaluate(model_, data_, z, z_dot, kFlat), EvaluationStatus::kOk);
-  std::array<CornerVec, 4> bias;
-  for (int i = 0; i < 4; ++i) bias[i] = data_.corners[i].x_ddot_bias;
-  const double h = 1e-6;
-  std::array<CornerVec, 4> vp, vm;
-  ASSERT_EQ(evaluate(model_, data_, z + h * z_dot, z_dot, kFlat, EvaluationLevel::kVelocity), EvaluationStatus::kOk);
-  for (int i = 0; i < 4; ++i) vp[i] = data_.corners[i].x_dot;
-  ASSERT_EQ(evaluate(model_, data_, z - h * z_dot, z_dot, kFlat, EvaluationLevel::kVelocity), EvaluationStatus::kOk);
-  for (int i = 0; i < 4; ++i) vm[i] = data_.corners[i].x_dot;
-  double worst = 0.0;
-  for (int i = 0; i < 4; ++i) {
-    const CornerVec fd = (vp[i] - vm[i]) / (2 * h);
-    worst = std::max(worst, (fd - bias[i]).norm() / std::max(1.0, bias[i].norm()));
-  }
-  RecordProperty("max_relative_error", std::to_string(worst));
-  EXPECT_LT(worst, kFdRelTol);
+  Eigen::MatrixXd bias(4 * kCornerCoords, 1);
+  for (int i = 0; i < 4; ++i) bias.block(i * kCornerCoords, 0, kCornerCoords, 1) = data_.corners[i].x_ddot_bias;
+  const math::JacobianCheckResult check = math::check_jacobian(
+      [&](const Eigen::VectorXd& s) {
+        Eigen::VectorXd x_dot = Eigen::VectorXd::Constant(4 * kCornerCoords, kNaN);
+        if (evaluate(model_, data_, z + s[0] * z_dot, z_dot, kFlat, EvaluationLevel::kVelocity) ==
+            EvaluationStatus::kOk)
+          for (int i = 0; i < 4; ++i) x_dot.segment(i * kCornerCoords, kCornerCoords) = data_.corners[i].x_dot;
+        return x_dot;
+      },
+      Eigen::VectorXd::Zero(1), bias, {1.0, kFdRelTol});
+  math::record_jacobian_error(check);
+  EXPECT_TRUE(math::jacobian_matches(check));
 }
 
 TEST_F(VehicleModelTest, MassMatrixIsSymmetricPositiveDefiniteAndCarriesTheTotalMass) {

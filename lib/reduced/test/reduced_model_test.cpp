@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "io/config_loader.h"
+#include "math/test/jacobian_expect.h"
 #include "multibody/simulator.h"
 #include "reduced/fit.h"
 #include "reduced/open_loop.h"
@@ -84,38 +85,31 @@ TEST_F(ReducedModelTest, JacobiansEqualCentralDifferences) {
   ModelDerivatives exact;
   model.accelerations(x, &exact, true);
   model.strut_rates(x, &exact, true);
-  double worst = 0.0;
-  for (int k = 0; k < kStateSize; ++k) {
-    const double h = 1e-6 * std::max(1.0, std::abs(x[k]));
-    StateVec xp = x, xm = x;
-    xp[k] += h;
-    xm[k] -= h;
-    ModelDerivatives p, m;
-    model.accelerations(xp, &p);
-    model.accelerations(xm, &m);
-    model.strut_rates(xp, &p);
-    model.strut_rates(xm, &m);
-    const Vec7 fd_a = (p.z_ddot - m.z_ddot) / (2 * h);
-    const Vec4 fd_c = (p.dl_dot - m.dl_dot) / (2 * h);
-    const double scale_a = std::max(1.0, exact.z_ddot_jacobian.col(k).norm());
-    const double scale_c = std::max(1.0, exact.dl_dot_jacobian.col(k).norm());
-    worst = std::max(worst, (fd_a - exact.z_ddot_jacobian.col(k)).norm() / scale_a);
-    worst = std::max(worst, (fd_c - exact.dl_dot_jacobian.col(k)).norm() / scale_c);
-  }
-  RecordProperty("max_relative_error", std::to_string(worst));
-  EXPECT_LT(worst, 1e-6);
+  // z_ddot (7 rows) and dl_dot (4 rows) stacked, against the 30 states.
+  Eigen::MatrixXd jacobian(11, kStateSize);
+  jacobian << exact.z_ddot_jacobian, exact.dl_dot_jacobian;
+  const math::JacobianCheckResult check = math::check_jacobian(
+      [&](const Eigen::VectorXd& xv) {
+        ModelDerivatives d;
+        model.accelerations(xv, &d);
+        model.strut_rates(xv, &d);
+        Eigen::VectorXd rates(11);
+        rates << d.z_ddot, d.dl_dot;
+        return rates;
+      },
+      x, jacobian, {1.0, 1e-6});
+  math::record_jacobian_error(check);
+  EXPECT_TRUE(math::jacobian_matches(check));
   // f* gradient.
   for (int i = 0; i < 4; ++i) {
     const Vec7 z = x.segment<7>(S::kZ);
     Vec7 grad;
     model.constraint_strut_length(i, z, &grad);
-    for (int k = 0; k < 7; ++k) {
-      Vec7 zp = z, zm = z;
-      zp[k] += 1e-6;
-      zm[k] -= 1e-6;
-      const double fd = (model.constraint_strut_length(i, zp) - model.constraint_strut_length(i, zm)) / 2e-6;
-      EXPECT_NEAR(fd, grad[k], 1e-7);
-    }
+    const math::JacobianCheckResult gradient = math::check_jacobian(
+        [&](const Eigen::VectorXd& zv) { return Eigen::VectorXd::Constant(1, model.constraint_strut_length(i, zv)); },
+        z, grad.transpose(), {1.0, 1e-7});
+    math::record_jacobian_error(gradient, std::string(vehicle::kCornerNames[i]) + "_f_star_gradient_max_error");
+    EXPECT_TRUE(math::jacobian_matches(gradient)) << vehicle::kCornerNames[i];
   }
 }
 

@@ -41,3 +41,13 @@ foreach(name ${ridesense_cli_tests})
     SKIP_RETURN_CODE 77
     LABELS cli)
 endforeach()
+
+# Stored-answer regression (tests/regression/, docs/testing.md "Test tooling"): the chain on
+# scenarios/smoke.yaml against tests/regression/smoke_answers.txt, called like a cli test. Label
+# `regression`, not `sanitize`: it needs every app (the sanitized subset builds none).
+add_test(NAME regression_smoke
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression/smoke.sh $<TARGET_FILE:mbsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(regression_smoke PROPERTIES
+  TIMEOUT ${ridesense_cli_timeout}
+  SKIP_RETURN_CODE 77
+  LABELS regression)

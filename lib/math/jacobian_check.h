@@ -72,8 +72,10 @@ struct JacobianCheckResult {
 
 std::ostream& operator<<(std::ostream& out, const JacobianCheckResult& result);
 
-/// Compares `analytic` (m x n, d f_i / d x_j) with the central differences of f at x (n values).
-/// Never throws for a failed comparison or for mismatched sizes: the result says what is wrong.
+/// Compares `analytic` (m x n, d f_i / d x_j) with the central differences of f at x (n values),
+/// evaluating f 2n times (at x +- h_j e_j, never at x itself). Never throws for a failed
+/// comparison or for mismatched sizes: the result says what is wrong. An exception thrown by f
+/// propagates; a function that can fail should return NaN instead (an infinite error).
 JacobianCheckResult check_jacobian(const VectorFunction& f, const Eigen::VectorXd& x,
                                    const Eigen::MatrixXd& analytic,
                                    const JacobianCheckOptions& options = {});

@@ -7,6 +7,7 @@
 
 #include "estimation/ekf.h"
 #include "estimation/measurement.h"
+#include "math/test/jacobian_expect.h"
 #include "paper_model.h"
 
 namespace ridesense::estimation {
@@ -84,15 +85,13 @@ TEST_F(ConstraintContinuationTest, ItsGradientEqualsCentralDifferencesBeyondTheB
   const Vec7 z = coordinates(kExtent * domain[3] + 0.2, kExtent * domain[1] + 0.04);
   Vec7 g;
   model_->constraint_strut_length(0, z, &g, kExtent);
-  const double step = 1e-6;
-  for (int j = 0; j < 7; ++j) {
-    Vec7 zp = z, zm = z;
-    zp[j] += step;
-    zm[j] -= step;
-    const double fd = (model_->constraint_strut_length(0, zp, nullptr, kExtent) -
-                       model_->constraint_strut_length(0, zm, nullptr, kExtent)) / (2 * step);
-    EXPECT_NEAR(g[j], fd, 1e-7 * std::max(1.0, std::abs(fd))) << "coordinate " << j;
-  }
+  const math::JacobianCheckResult check = math::check_jacobian(
+      [&](const Eigen::VectorXd& zv) -> Eigen::VectorXd {
+        return Eigen::VectorXd::Constant(1, model_->constraint_strut_length(0, zv, nullptr, kExtent));
+      },
+      z, g.transpose(), {1.0, 1e-7});
+  math::record_jacobian_error(check);
+  EXPECT_TRUE(math::jacobian_matches(check));
 }
 
 TEST_F(ConstraintContinuationTest, TheConstraintRowsUseTheVariantsContinuation) {
@@ -122,20 +121,15 @@ TEST_F(ConstraintContinuationTest, TheConstraintRowsUseTheVariantsContinuation) 
     }
   }
   EXPECT_EQ(constraint_rows, 4);
-  const double step = 1e-6;
-  for (int c = 0; c < reduced::kStateSize; ++c) {
-    StateVec xp = x, xm = x;
-    xp[c] += step;
-    xm[c] -= step;
-    MeasVec hp, hm;
-    measure(*model_, set, 9.81, xp, &hp, nullptr, kExtent);
-    measure(*model_, set, 9.81, xm, &hm, nullptr, kExtent);
-    for (int k = 0; k < set.size(); ++k) {
-      if (set.rows[k].component != Component::kConstraint) continue;
-      const double fd = (hp[k] - hm[k]) / (2 * step);
-      EXPECT_NEAR(hj(k, c), fd, 1e-7 * std::max(1.0, std::abs(fd))) << set.rows[k].name() << " state " << c;
-    }
-  }
+  const math::JacobianCheckResult check = math::check_jacobian(
+      [&](const Eigen::VectorXd& xv) -> Eigen::VectorXd {
+        MeasVec hv;
+        measure(*model_, set, 9.81, xv, &hv, nullptr, kExtent);
+        return hv;
+      },
+      x, hj, {1.0, 1e-6});
+  math::record_jacobian_error(check);
+  EXPECT_TRUE(math::jacobian_matches(check));
   // The ridesense variant continues f* in its constraint rows; the paper's does not.
   EXPECT_EQ(filter_variant("ridesense").gradient_extent, kExtent);
   EXPECT_EQ(FilterVariant{}.gradient_extent, 0.0);

@@ -18,6 +18,7 @@
 
 #include "io/yaml_reader.h"
 #include "math/random.h"
+#include "vehicle/hardpoint_fields.h"
 
 namespace ridesense::io {
 
@@ -71,28 +72,10 @@ void check_header(const YAML::Node& root, const std::string& file, const char* f
 
 enum class HardpointFrame { kPaperBody, kIso8855 };
 
-/// The hardpoints of paper Table 1, in the order and with the key names of the file.
-struct HardpointKey {
-  const char* key;
-  Vec3 Hardpoints::*member;
-};
-constexpr std::array<HardpointKey, 11> kHardpointKeys = {{
-    {"wheel_centre", &Hardpoints::wheel_centre},
-    {"lca_front", &Hardpoints::lca_front},
-    {"lca_outer", &Hardpoints::lca_outer},
-    {"lca_rear", &Hardpoints::lca_rear},
-    {"uca_front", &Hardpoints::uca_front},
-    {"uca_outer", &Hardpoints::uca_outer},
-    {"uca_rear", &Hardpoints::uca_rear},
-    {"tierod_inner", &Hardpoints::tierod_inner},
-    {"tierod_outer", &Hardpoints::tierod_outer},
-    {"strut_lower_mount", &Hardpoints::strut_lower_mount},
-    {"strut_top_mount", &Hardpoints::strut_top_mount},
-}};
 
 std::vector<std::string> hardpoint_key_names() {
   std::vector<std::string> names;
-  for (const HardpointKey& entry : kHardpointKeys) names.emplace_back(entry.key);
+  for (const vehicle::HardpointField& entry : vehicle::kHardpointFields) names.emplace_back(entry.key);
   return names;
 }
 
@@ -121,10 +104,10 @@ BodyInertia read_body(const MapReader& body) {
 }
 
 Vec3 Hardpoints::*member_of(const std::string& key) {
-  for (const HardpointKey& entry : kHardpointKeys) {
+  for (const vehicle::HardpointField& entry : vehicle::kHardpointFields) {
     if (key == entry.key) return entry.member;
   }
-  return nullptr;  // unreachable: keys are the ones of kHardpointKeys
+  return nullptr;  // unreachable: keys are the ones of vehicle::kHardpointFields
 }
 
 /// Checks of one left corner: the points are on the left, and the arms and the upright are real
@@ -136,7 +119,7 @@ void check_left_corner(const Hardpoints& h, const Hardpoints& file_mm, const Map
   const auto as_written = [&](const std::string& key) {
     return vector_text(file_mm.*member_of(key)) + " mm";
   };
-  for (const HardpointKey& entry : kHardpointKeys) {
+  for (const vehicle::HardpointField& entry : vehicle::kHardpointFields) {
     if (!(at(entry.key).y() > 0.0)) {
       points.fail(entry.key, "point of the left corner is not on the left side",
                   as_written(entry.key) + " = ISO 8855 " + vector_text(at(entry.key)) + " m",
@@ -217,7 +200,7 @@ AxleReading read_axle(const MapReader& doc, const std::string& key, HardpointFra
 
   const MapReader points = axle.require_map("hardpoints_mm", hardpoint_key_names());
   Hardpoints file_mm;
-  for (const HardpointKey& entry : kHardpointKeys) {
+  for (const vehicle::HardpointField& entry : vehicle::kHardpointFields) {
     const auto written = points.require_double_array<3>(entry.key);
     file_mm.*entry.member = Vec3(written[0], written[1], written[2]);
     p.left_hardpoints.*entry.member = to_iso_metres(file_mm.*entry.member, frame);

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "io/text_file.h"
+#include "vehicle/hardpoint_fields.h"
 
 namespace ridesense::io {
 
@@ -26,25 +27,6 @@ constexpr int kMillimetreNeighbours = 4;
 /// Width of "<point>:" plus padding in the hardpoint block, as in configs/vehicle.yaml.
 constexpr std::size_t kHardpointKeyWidth = 19;
 
-/// The hardpoints of paper Table 1, in the order and with the key names of the vehicle file.
-struct HardpointKey {
-  const char* key;
-  Vec3 Hardpoints::*member;
-};
-constexpr std::array<HardpointKey, 11> kHardpointKeys = {{
-    {"wheel_centre", &Hardpoints::wheel_centre},
-    {"lca_front", &Hardpoints::lca_front},
-    {"lca_outer", &Hardpoints::lca_outer},
-    {"lca_rear", &Hardpoints::lca_rear},
-    {"uca_front", &Hardpoints::uca_front},
-    {"uca_outer", &Hardpoints::uca_outer},
-    {"uca_rear", &Hardpoints::uca_rear},
-    {"tierod_inner", &Hardpoints::tierod_inner},
-    {"tierod_outer", &Hardpoints::tierod_outer},
-    {"strut_lower_mount", &Hardpoints::strut_lower_mount},
-    {"strut_top_mount", &Hardpoints::strut_top_mount},
-}};
-constexpr std::array<const char*, 3> kAxisNames = {"x", "y", "z"};
 /// ISO 8855 -> paper_body: x -> -x, y -> -y, z -> z (the loader's conversion, inverted).
 constexpr std::array<double, 3> kPaperBodySign = {-1.0, -1.0, 1.0};
 
@@ -101,7 +83,7 @@ void append_body(std::string& out, const char* indent, const char* key, const Bo
 
 void append_axle(std::string& out, const AxleParameters& axle, const std::string& name) {
   out += name + ":\n  hardpoints_mm:\n";
-  for (const HardpointKey& point : kHardpointKeys) {
+  for (const vehicle::HardpointField& point : vehicle::kHardpointFields) {
     const Vec3& p = axle.left_hardpoints.*point.member;
     std::string line = std::string("    ") + point.key + ":";
     line.resize(4 + kHardpointKeyWidth, ' ');
@@ -169,7 +151,7 @@ class Comparison {
       difference_ = key + ": " + yaml_number(a) + " vs " + yaml_number(b);
   }
   void vector(const std::string& key, const Vec3& a, const Vec3& b) {
-    for (int i = 0; i < 3; ++i) number(key + "." + kAxisNames[i], a[i], b[i]);
+    for (int i = 0; i < 3; ++i) number(key + "." + vehicle::kAxisNames[i], a[i], b[i]);
   }
   void text(const std::string& key, const std::string& a, const std::string& b) {
     if (difference_.empty() && a != b) difference_ = key + ": " + yaml_quoted(a) + " vs " + yaml_quoted(b);
@@ -179,7 +161,7 @@ class Comparison {
     vector(key + ".inertia_kgm2", a.moments, b.moments);
   }
   void axle(const std::string& key, const AxleParameters& a, const AxleParameters& b) {
-    for (const HardpointKey& point : kHardpointKeys) {
+    for (const vehicle::HardpointField& point : vehicle::kHardpointFields) {
       vector(key + ".hardpoints." + point.key, a.left_hardpoints.*point.member,
              b.left_hardpoints.*point.member);
     }

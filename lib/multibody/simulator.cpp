@@ -14,6 +14,8 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include "vehicle/tyre_contact.h"
+
 namespace ridesense::multibody {
 namespace {
 
@@ -120,8 +122,7 @@ int contact_roots(sunrealtype t, N_Vector y, sunrealtype* gout, void* user_data)
     const vehicle::AxleParameters& axle = par.axle(i);
     const vehicle::ContactInput in = ctx->road->at(i, t);
     const double zi = z[Coord::wheel_z(i)];
-    gout[i] = axle.tyre_stiffness * (axle.tyre_unloaded_radius - (zi - in.height)) +
-              axle.tyre_damping * (in.rate - z_dot[Coord::wheel_z(i)]);
+    gout[i] = vehicle::tyre_contact_function(axle, zi - in.height, in.rate, z_dot[Coord::wheel_z(i)]);
   }
   return 0;
 }

@@ -5,6 +5,7 @@
 
 
 #include "multibody/chassis_kinematics.h"
+#include "vehicle/tyre_contact.h"
 
 namespace ridesense::multibody {
 namespace {
@@ -187,8 +188,7 @@ EvaluationStatus evaluate(const VehicleModel& model, VehicleData& data, const Ge
     cs.strut_force = -axle.spring_stiffness * (cs.strut_length - axle.spring_natural_length) -
                      axle.spring_damping * cs.strut_rate;
     cs.contact_function =
-        axle.tyre_stiffness * (axle.tyre_unloaded_radius - cs.loaded_radius) +
-        axle.tyre_damping * (road[i].rate - z_dot[Coord::wheel_z(i)]);
+        vehicle::tyre_contact_function(axle, cs.loaded_radius, road[i].rate, z_dot[Coord::wheel_z(i)]);
     cs.tyre_force = std::max(0.0, cs.contact_function);
     if (level == EvaluationLevel::kVelocity) continue;
 

@@ -1,5 +1,7 @@
 #include "vehicle/parameters.h"
 
+#include "vehicle/hardpoint_fields.h"
+
 namespace ridesense::vehicle {
 
 const char* to_string(TyreHorizontalModel model) {
@@ -13,17 +15,7 @@ const char* to_string(TyreHorizontalModel model) {
 Hardpoints Hardpoints::mirrored() const {
   auto m = [](const Vec3& p) { return Vec3(p.x(), -p.y(), p.z()); };
   Hardpoints h;
-  h.wheel_centre = m(wheel_centre);
-  h.lca_front = m(lca_front);
-  h.lca_outer = m(lca_outer);
-  h.lca_rear = m(lca_rear);
-  h.uca_front = m(uca_front);
-  h.uca_outer = m(uca_outer);
-  h.uca_rear = m(uca_rear);
-  h.tierod_inner = m(tierod_inner);
-  h.tierod_outer = m(tierod_outer);
-  h.strut_lower_mount = m(strut_lower_mount);
-  h.strut_top_mount = m(strut_top_mount);
+  for (const HardpointField& field : kHardpointFields) h.*field.member = m(this->*field.member);
   return h;
 }
 

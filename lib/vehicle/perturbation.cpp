@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "math/random.h"
+#include "vehicle/hardpoint_fields.h"
 
 namespace ridesense::vehicle {
 
@@ -22,25 +23,6 @@ constexpr double kMicrometresPerMillimetre = 1e3;
 /// The factor io::load_vehicle multiplies millimetres by (io/config_loader.cpp).
 constexpr double kMetresPerMillimetre = 1e-3;
 
-/// The hardpoints of paper Table 1 by name, in the order of the vehicle file.
-struct HardpointName {
-  const char* name;
-  Vec3 Hardpoints::*member;
-};
-constexpr std::array<HardpointName, 11> kHardpointNames = {{
-    {"wheel_centre", &Hardpoints::wheel_centre},
-    {"lca_front", &Hardpoints::lca_front},
-    {"lca_outer", &Hardpoints::lca_outer},
-    {"lca_rear", &Hardpoints::lca_rear},
-    {"uca_front", &Hardpoints::uca_front},
-    {"uca_outer", &Hardpoints::uca_outer},
-    {"uca_rear", &Hardpoints::uca_rear},
-    {"tierod_inner", &Hardpoints::tierod_inner},
-    {"tierod_outer", &Hardpoints::tierod_outer},
-    {"strut_lower_mount", &Hardpoints::strut_lower_mount},
-    {"strut_top_mount", &Hardpoints::strut_top_mount},
-}};
-constexpr std::array<const char*, 3> kAxisNames = {"x", "y", "z"};
 
 /// The stream of one perturbed value, named by its key path.
 math::NormalStream stream_of(std::uint64_t seed, const std::string& name) {
@@ -119,11 +101,11 @@ AxleParameters perturb_axle(const AxleParameters& nominal, const PerturbationRan
   }
 
   if (ranges.hardpoint_sigma != 0.0) {
-    for (const HardpointName& point : kHardpointNames) {
+    for (const HardpointField& point : kHardpointFields) {
       const Vec3& q = nominal.left_hardpoints.*point.member;
       Vec3& out = p.left_hardpoints.*point.member;
       for (int i = 0; i < 3; ++i) {
-        const std::string name = axle + ".hardpoints." + point.name + "." + kAxisNames[i];
+        const std::string name = axle + ".hardpoints." + point.key + "." + kAxisNames[i];
         out[i] = perturb_coordinate(q[i], ranges.hardpoint_sigma, stream_of(seed, name));
       }
     }

@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "estimation/kalman_update.h"
+#include "math/demand.h"
 
 namespace ridesense::estimation {
 namespace {
@@ -14,6 +15,7 @@ namespace {
 using reduced::StateIndex;
 using reduced::StateVec;
 constexpr int kN = reduced::kStateSize;
+static_assert(KalmanUpdate<kN>::kMaxRows == kMaxMeasurementRows, "one cap of the measurement rows");
 
 StateVec propagate_with(const reduced::ReducedModel& model, const StateVec& x, double dt,
                         StateMat* a, TimeUpdateFactors* factors, reduced::ModelDerivatives& dyn,
@@ -222,6 +224,9 @@ std::string EkfSettings::validate() const {
   if (!(time_step > 0.0) || !std::isfinite(time_step)) return "time_step must be > 0";
   if (update_every < 1) return "update_every must be >= 1";
   if (measurements.size() == 0) return "empty measurement set";
+  if (measurements.size() > kMaxMeasurementRows)
+    return std::to_string(measurements.size()) + " measurement rows (at most " +
+           std::to_string(kMaxMeasurementRows) + ")";
   if (noise_variance.size() != measurements.size())
     return "noise_variance has " + std::to_string(noise_variance.size()) + " entries for " +
            std::to_string(measurements.size()) + " measurement rows";
@@ -252,7 +257,12 @@ Ekf::Ekf(const reduced::ReducedModel& model, EkfSettings settings)
       s_(std::move(settings)),
       q_(0.5 * (s_.process_noise + s_.process_noise.transpose())),
       x_(s_.initial_state),
-      p_(0.5 * (s_.initial_covariance + s_.initial_covariance.transpose())) {}
+      p_(0.5 * (s_.initial_covariance + s_.initial_covariance.transpose())) {
+  // Settings from a tuning file are validated with the file's name before a filter is made
+  // (pipeline::ekf_settings); invalid settings here are a caller's bug.
+  const std::string invalid = s_.validate();
+  RIDESENSE_DEMAND(invalid.empty(), "EKF settings: " + invalid);
+}
 
 bool Ekf::predict() {
   x_ = propagate(model_, x_, s_.time_step, nullptr, &factors_, s_.variant);
@@ -270,6 +280,9 @@ bool Ekf::predict() {
 }
 
 UpdateResult Ekf::update(const MeasVec& y) {
+  RIDESENSE_DEMAND(y.size() == s_.measurements.size(),
+                   "Ekf::update: " + std::to_string(y.size()) + " measured values for the " +
+                       std::to_string(s_.measurements.size()) + " rows of '" + s_.measurements.name + "'");
   UpdateResult r;
   MeasVec h;
   MeasJac hj;

@@ -28,6 +28,7 @@
 #include <Eigen/Core>
 
 #include "estimation/measurement.h"
+#include "math/types.h"
 #include "reduced/reduced_model.h"
 
 namespace ridesense::estimation {
@@ -139,15 +140,18 @@ reduced::StateVec propagate(const reduced::ReducedModel& model, const reduced::S
 struct EkfSettings {
   double time_step = 1e-3;   ///< [s]
   int update_every = 4;      ///< time updates per measurement update
-  double gravity = 9.81;     ///< [m/s^2]
-  MeasurementSet measurements;
+  double gravity = kStandardGravity;  ///< [m/s^2] (the vehicle's: ReferenceFile::gravity)
+  MeasurementSet measurements;  ///< 1 to kMaxMeasurementRows rows
   MeasVec noise_variance;    ///< diagonal of R, one entry per measurement row
   StateMat process_noise = StateMat::Zero();     ///< Q (the filter uses (Q + Q^T) / 2)
   FilterVariant variant;     ///< the paper's filter unless set
   reduced::StateVec initial_state = reduced::StateVec::Zero();
   StateMat initial_covariance = StateMat::Identity() * 1e-6;  ///< P0 (used as (P0 + P0^T) / 2)
 
-  std::string validate() const;  ///< empty if valid, else a one-line reason
+  /// Empty if valid, else a one-line reason: time_step > 0, update_every >= 1, 1 to
+  /// kMaxMeasurementRows measurement rows, one noise variance > 0 per row, Q finite, symmetric
+  /// and positive semi-definite, P0 positive definite.
+  std::string validate() const;
 };
 
 /// Result of one measurement update.
@@ -161,11 +165,17 @@ struct UpdateResult {
 
 class Ekf {
  public:
+  /// Requires settings.validate() to be empty (InternalError otherwise: settings from a user's
+  /// file are checked, with the file's name, before a filter is made). `model` must outlive the
+  /// filter.
   Ekf(const reduced::ReducedModel& model, EkfSettings settings);
 
   /// One time update (1 ms). Returns false (and sets error()) if the state is not finite.
   bool predict();
-  /// One measurement update with the measured vector y (same rows as the set).
+  /// One measurement update with the measured vector y, one entry per row of
+  /// settings().measurements in its order, units as in measurement.h (InternalError if y has
+  /// another size). A numerical failure (S or P not positive definite, not finite) is
+  /// returned, not thrown: ok false, error with the time.
   UpdateResult update(const MeasVec& y);
 
   const reduced::StateVec& state() const { return x_; }

@@ -29,6 +29,8 @@
 
 #include <Eigen/Core>
 
+#include "math/demand.h"
+
 namespace ridesense::estimation {
 
 namespace kalman_detail {
@@ -136,7 +138,9 @@ void joseph_update(Eigen::Matrix<double, N, N>* p, WideMat* ke, WideMat* uk, con
 
 template <int N>
 struct KalmanUpdate {
-  static constexpr int kMaxRows = 20;  ///< most measurement rows
+  /// Most measurement rows m: the fixed storage of every vector and matrix below (nothing is
+  /// allocated per update). estimation::kMaxMeasurementRows (measurement.h) is the same number.
+  static constexpr int kMaxRows = 20;
   using Vec = Eigen::Matrix<double, N, 1>;
   using Mat = Eigen::Matrix<double, N, N>;
   using MVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1>;
@@ -150,10 +154,15 @@ struct KalmanUpdate {
   double nis = 0;
 
   /// x += K (y - h);  P = (I - K H) P (I - K H)^T + K R K^T, exactly symmetric. P symmetric on
-  /// entry, R diagonal (r), H = hj (m x N). Returns false (error set) if S or the new P is not
+  /// entry, R diagonal (r), H = hj (m x N). Requires 1 <= m <= kMaxRows and y, h, r of m entries
+  /// each (InternalError otherwise). Returns false (error set) if S or the new P is not
   /// positive definite or not finite.
   bool apply(Vec* x, Mat* p, const MVec& y, const MVec& h, const HMat& hj, const MVec& r) {
     const int m = static_cast<int>(hj.rows());
+    RIDESENSE_DEMAND(m >= 1 && m <= kMaxRows && y.size() == m && h.size() == m && r.size() == m,
+                     "Kalman update with " + std::to_string(m) + " rows of H (1 to " + std::to_string(kMaxRows) +
+                         "), " + std::to_string(y.size()) + " of y, " + std::to_string(h.size()) + " of h, " +
+                         std::to_string(r.size()) + " of R");
     // Non-zeros of H, row by row: row k holds nz_col/nz_val[nz_begin[k] .. nz_begin[k + 1]).
     std::array<int, kMaxRows * N> nz_col;
     std::array<double, kMaxRows * N> nz_val;

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "math/demand.h"
+
 namespace ridesense::estimation {
 namespace {
 
@@ -49,6 +51,9 @@ MeasurementSet make_measurement_set(const std::string& spec) {
     }
   }
   if (set.rows.empty()) throw std::invalid_argument("measurement set '" + spec + "' is empty");
+  if (set.size() > kMaxMeasurementRows)
+    throw std::invalid_argument("measurement set '" + spec + "' has " + std::to_string(set.size()) +
+                                " rows (at most " + std::to_string(kMaxMeasurementRows) + ")");
   return set;
 }
 
@@ -63,7 +68,8 @@ MeasurementSet estimator_measurements(int estimator) {
     s.name = "imu+deflection";
     return s;
   }
-  throw std::invalid_argument("estimator must be 1 (imu) or 2 (imu+deflection)");
+  RIDESENSE_DEMAND(false, "estimator " + std::to_string(estimator) + ": must be 1 (imu) or 2 (imu+deflection)");
+  return {};
 }
 
 std::vector<MeasurementSet> observability_sets() {
@@ -77,6 +83,15 @@ std::vector<MeasurementSet> observability_sets() {
 void measure(const reduced::ReducedModel& model, const MeasurementSet& set, double gravity,
              const reduced::StateVec& x, MeasVec* h, MeasJac* jacobian) {
   const int m = set.size();
+  RIDESENSE_DEMAND(m >= 1 && m <= kMaxMeasurementRows,
+                   "measurement set '" + set.name + "' has " + std::to_string(m) + " rows (1 to " +
+                       std::to_string(kMaxMeasurementRows) + ")");
+  for (const MeasurementRow& r : set.rows) {
+    const bool per_corner = r.component == Component::kConstraint || r.component == Component::kContactDummy ||
+                            r.component == Component::kDeflection;
+    RIDESENSE_DEMAND(!per_corner || (r.corner >= 0 && r.corner < 4),
+                     "measurement set '" + set.name + "': corner " + std::to_string(r.corner));
+  }
   h->resize(m);
   if (jacobian) {
     jacobian->resize(m, reduced::kStateSize);

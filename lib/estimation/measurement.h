@@ -44,21 +44,33 @@ struct MeasurementSet {
   int size() const { return static_cast<int>(rows.size()); }
 };
 
+/// The most rows a measurement set may have: the measurement vectors and Jacobians below (and
+/// the Kalman update, kalman_update.h) have fixed storage for this many, so that nothing is
+/// allocated in the filter's loop. The largest set in use has 17 (estimator 2).
+inline constexpr int kMaxMeasurementRows = 20;
+
 /// Builds a set from groups joined by '+': imu (accelerometer y, z and gyroscope x, y), zcg,
 /// hc (4 constraints), zr (4 contact dummies), dl (4 deflections). Throws std::invalid_argument
-/// naming an unknown group. Examples: "imu", "imu+zcg+hc+dl" (Tables 8-9).
+/// naming an unknown group, or for a set of more than kMaxMeasurementRows rows (the spec can
+/// come from a tuning file). Examples: "imu", "imu+zcg+hc+dl" (Tables 8-9).
 MeasurementSet make_measurement_set(const std::string& spec);
 
 /// Estimator 1 (`imu`): imu+zcg+hc+zr; estimator 2 (`imu+deflection`): imu+zcg+hc+zr+dl (eq. 62).
+/// Requires estimator 1 or 2 (InternalError otherwise).
 MeasurementSet estimator_measurements(int estimator);
 
 /// The eight measurement sets of Tables 8 and 9, in table order.
 std::vector<MeasurementSet> observability_sets();
 
-using MeasVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 20, 1>;
-using MeasJac = Eigen::Matrix<double, Eigen::Dynamic, reduced::kStateSize, Eigen::RowMajor, 20, reduced::kStateSize>;
+/// One value per row of a set (at most kMaxMeasurementRows), and H (rows x 30).
+using MeasVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxMeasurementRows, 1>;
+using MeasJac = Eigen::Matrix<double, Eigen::Dynamic, reduced::kStateSize, Eigen::RowMajor, kMaxMeasurementRows,
+                              reduced::kStateSize>;
 
-/// h(x) and H = dh/dx (exact). `gravity` [m/s^2].
+/// h(x) and H = dh/dx (exact; `jacobian` may be null), set.size() rows, in the body frame B of
+/// eqs. 58-59, units as listed at the top. `gravity` [m/s^2]. Requires 1 <= set.size() <=
+/// kMaxMeasurementRows and a corner 0-3 in every per-corner row (InternalError otherwise; every
+/// set made by make_measurement_set() meets it).
 void measure(const reduced::ReducedModel& model, const MeasurementSet& set, double gravity,
              const reduced::StateVec& x, MeasVec* h, MeasJac* jacobian);
 

@@ -9,6 +9,8 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
+#include "math/demand.h"
+
 namespace ridesense::estimation {
 namespace {
 
@@ -24,14 +26,12 @@ void check_tolerance(double tolerance) {
 
 void check_sizes(const MatrixXd& f, const MatrixXd& h, const VectorXd& scale) {
   const Eigen::Index n = f.rows();
-  if (n == 0 || f.cols() != n)
-    throw std::invalid_argument("observability: the state matrix must be square and non-empty");
-  if (h.cols() != n)
-    throw std::invalid_argument("observability: H has " + std::to_string(h.cols()) +
-                                " columns for " + std::to_string(n) + " states");
-  if (scale.size() != n)
-    throw std::invalid_argument("observability: " + std::to_string(scale.size()) +
-                                " scales for " + std::to_string(n) + " states");
+  RIDESENSE_DEMAND(n > 0 && f.cols() == n, "observability: the state matrix is " + std::to_string(n) + " x " +
+                                               std::to_string(f.cols()) + ", must be square and non-empty");
+  RIDESENSE_DEMAND(h.cols() == n, "observability: H has " + std::to_string(h.cols()) + " columns for " +
+                                      std::to_string(n) + " states");
+  RIDESENSE_DEMAND(scale.size() == n, "observability: " + std::to_string(scale.size()) + " scales for " +
+                                          std::to_string(n) + " states");
   for (Eigen::Index k = 0; k < n; ++k)
     if (!(scale[k] > 0.0) || !std::isfinite(scale[k]))
       throw std::invalid_argument("observability: scale of state " + std::to_string(k) +
@@ -171,10 +171,9 @@ std::vector<ObservabilityAnalysis> staircase(const MatrixXd& fn, const MatrixXd&
 }
 
 MatrixXd generator_of(const MatrixXd& a, double dt) {
-  if (!(dt > 0.0) || !std::isfinite(dt))
-    throw std::invalid_argument("observability: time step must be > 0, got " + std::to_string(dt));
-  if (a.rows() != a.cols())
-    throw std::invalid_argument("observability: the state matrix must be square");
+  RIDESENSE_DEMAND(dt > 0.0 && std::isfinite(dt), "observability: time step must be > 0, got " + std::to_string(dt));
+  RIDESENSE_DEMAND(a.rows() == a.cols(), "observability: the state matrix is " + std::to_string(a.rows()) + " x " +
+                                             std::to_string(a.cols()) + ", must be square");
   MatrixXd f = a;
   f.diagonal().array() -= 1.0;
   return f / dt;
@@ -212,9 +211,9 @@ ObservabilityAnalysis ScaledGenerator::analyse(const MatrixXd& h, double toleran
 std::vector<ObservabilityAnalysis> ScaledGenerator::analyse(
     const MatrixXd& h, const std::vector<double>& tolerances) const {
   for (double t : tolerances) check_tolerance(t);
-  if (h.cols() != normalised_.cols())
-    throw std::invalid_argument("observability: H has " + std::to_string(h.cols()) +
-                                " columns for " + std::to_string(normalised_.cols()) + " states");
+  RIDESENSE_DEMAND(h.cols() == normalised_.cols(), "observability: H has " + std::to_string(h.cols()) +
+                                                       " columns for " + std::to_string(normalised_.cols()) +
+                                                       " states");
   if (!h.allFinite()) throw std::invalid_argument("observability: non-finite entry in H");
   return staircase(normalised_, unit_scaled_rows(h, scale_), tolerances);
 }
@@ -275,8 +274,7 @@ int stacked_observability_rank(const MatrixXd& a, const MatrixXd& h, double dt,
 
 int naive_observability_rank(const MatrixXd& a, const MatrixXd& h) {
   const Eigen::Index n = a.rows(), m = h.rows();
-  if (a.cols() != n || h.cols() != n)
-    throw std::invalid_argument("observability: inconsistent sizes of A and H");
+  RIDESENSE_DEMAND(a.cols() == n && h.cols() == n, "observability: inconsistent sizes of A and H");
   MatrixXd o(n * m, n);
   MatrixXd block = h;
   for (Eigen::Index k = 0; k < n; ++k) {

@@ -37,6 +37,7 @@
 
 #include "estimation/ekf.h"
 #include "estimation/measurement.h"
+#include "math/types.h"
 #include "reduced/reduced_model.h"
 
 namespace ridesense::estimation {
@@ -98,13 +99,16 @@ class ScaledGenerator {
 };
 
 /// The staircase for a continuous-time pair (F, H) of any size n: F n x n [1/s], H m x n,
-/// scale n (> 0, finite), 0 < tolerance < 1. Throws std::invalid_argument on bad sizes/values.
+/// scale n (> 0, finite), 0 < tolerance < 1. Sizes that do not match are a caller's bug
+/// (InternalError); a scale or tolerance out of range, or a non-finite entry (they come from
+/// data and flags), is std::invalid_argument.
 ObservabilityAnalysis analyse_observability_generator(const Eigen::MatrixXd& f,
                                                       const Eigen::MatrixXd& h,
                                                       const Eigen::VectorXd& scale,
                                                       double tolerance);
 
-/// The same for a discrete pair (A, H) of any size with time step dt [s] > 0: F = (A - I) / dt.
+/// The same for a discrete pair (A, H) of any size with time step dt [s] > 0 (InternalError
+/// otherwise): F = (A - I) / dt.
 ObservabilityAnalysis analyse_observability(const Eigen::MatrixXd& a, const Eigen::MatrixXd& h,
                                             double dt, const Eigen::VectorXd& scale,
                                             double tolerance);
@@ -132,7 +136,7 @@ int naive_observability_rank(const Eigen::MatrixXd& a, const Eigen::MatrixXd& h)
 /// Settings of a rank evaluation at a state of the estimator.
 struct ObservabilitySettings {
   double time_step = 1e-3;  ///< dt of the time update [s]
-  double gravity = 9.81;    ///< [m/s^2]
+  double gravity = kStandardGravity;  ///< [m/s^2]
   reduced::StateVec scale = physical_state_scale();
   double tolerance = kObservabilityTolerance;
   std::string validate() const;  ///< empty if valid, else a one-line reason

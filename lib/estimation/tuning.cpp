@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "math/demand.h"
+
 namespace ridesense::estimation {
 
 using reduced::StateIndex;
@@ -49,7 +51,8 @@ void set_contact_rate_variance(StateMat* q, double variance) {
 
 double minimise_log_scale(const std::function<double(double)>& f, double lo, double hi,
                           int iterations, std::vector<std::pair<double, double>>* evaluations) {
-  if (!(lo > 0.0) || !(hi > lo)) throw std::invalid_argument("minimise_log_scale: need 0 < lo < hi");
+  RIDESENSE_DEMAND(lo > 0.0 && hi > lo, "minimise_log_scale: need 0 < lo < hi (got lo = " + std::to_string(lo) +
+                                            ", hi = " + std::to_string(hi) + ")");
   const double ratio = 0.5 * (std::sqrt(5.0) - 1.0);
   double a = std::log10(lo), b = std::log10(hi);
   auto eval = [&](double u) {

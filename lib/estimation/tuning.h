@@ -28,7 +28,8 @@ double contact_rate_variance(const std::vector<TruthRun>& runs);
 void set_contact_rate_variance(StateMat* q, double variance);
 
 /// Minimises f over [lo, hi] on a log10 scale by golden-section search (f assumed unimodal
-/// there); `evaluations` receives every (x, f(x)) tried. Returns the best x found.
+/// there); `evaluations` receives every (x, f(x)) tried. Returns the best x found. Requires
+/// 0 < lo < hi (InternalError otherwise).
 double minimise_log_scale(const std::function<double(double)>& f, double lo, double hi,
                           int iterations, std::vector<std::pair<double, double>>* evaluations);
 

@@ -6,11 +6,13 @@
 #include <stdexcept>
 #include <utility>
 
+#include "math/demand.h"
+
 namespace ridesense::evaluation {
 
 std::string format_number(double value, int digits, Notation notation, const char* non_finite) {
-  if (digits < 0 || digits > kExactDigits)
-    throw std::invalid_argument("format_number: digits must be 0-17 (got " + std::to_string(digits) + ")");
+  RIDESENSE_DEMAND(digits >= 0 && digits <= kExactDigits,
+                   "format_number: digits must be 0-17 (got " + std::to_string(digits) + ")");
   if (non_finite && !std::isfinite(value)) return non_finite;
   const char* spec = notation == Notation::kGeneral ? "%.*g" : notation == Notation::kExponent ? "%.*e" : "%.*f";
   // %f of a large number is long: size the buffer by asking first.
@@ -173,7 +175,7 @@ struct JsonObject::Node {
     std::string where;
     for (const auto& k : path) {
       where += (where.empty() ? "" : ".") + k;
-      if (node->value) throw std::invalid_argument(what + ": JSON key path " + where + " is inside a value");
+      RIDESENSE_DEMAND(!node->value, what + ": JSON key path " + where + " is inside a value");
       node = &node->member(k);
     }
     return *node;
@@ -198,13 +200,13 @@ struct JsonObject::Node {
 JsonObject::JsonObject() : root_(std::make_shared<Node>()) {}
 
 void JsonObject::set(const std::vector<std::string>& path, JsonValue value, const std::string& what) {
-  if (path.empty()) throw std::invalid_argument(what + ": a JSON value without a key path");
+  RIDESENSE_DEMAND(!path.empty(), what + ": a JSON value without a key path");
   if (root_.use_count() > 1) root_ = std::make_shared<Node>(*root_);  // copies do not share changes
   Node& node = root_->at(path, what);
   if (node.value || !node.members.empty()) {
     std::string where;
     for (const auto& k : path) where += (where.empty() ? "" : ".") + k;
-    throw std::invalid_argument(what + ": JSON key path " + where + " is given twice");
+    RIDESENSE_DEMAND(false, what + ": JSON key path " + where + " is given twice");
   }
   node.value = std::move(value);
 }
@@ -244,9 +246,9 @@ Table::Table(std::string key, std::string title, std::vector<Column> columns, Js
     : key_(std::move(key)), title_(std::move(title)), columns_(std::move(columns)), layout_(layout) {}
 
 void Table::add_row(std::vector<Cell> cells, std::vector<JsonLeaf> json) {
-  if (cells.size() != columns_.size())
-    throw std::invalid_argument(key_ + ": a row of " + std::to_string(cells.size()) + " cells, the table has " +
-                                std::to_string(columns_.size()) + " columns");
+  RIDESENSE_DEMAND(cells.size() == columns_.size(), key_ + ": a row of " + std::to_string(cells.size()) +
+                                                        " cells, the table has " + std::to_string(columns_.size()) +
+                                                        " columns");
   JsonObject check;  // the row's own leaves must form an object
   for (const auto& leaf : json) check.set(leaf.path, leaf.value, key_);
   if (layout_ == JsonLayout::kTree) {

@@ -41,8 +41,8 @@ enum class Notation {
 ///   kExponent  `digits` digits after the point, as %.<digits>e: "1.0e-06"
 ///   kFixed     `digits` digits after the point, as %.<digits>f: "275.0", "96" (ties to even)
 /// A non-finite value gives `non_finite` if given (each renderer's word for a missing value:
-/// "-", "", "null"), else printf's "nan", "inf", "-inf". Throws std::invalid_argument for digits
-/// outside [0, 17].
+/// "-", "", "null"), else printf's "nan", "inf", "-inf". Requires digits in [0, 17]
+/// (InternalError otherwise).
 std::string format_number(double value, int digits, Notation notation = Notation::kGeneral,
                           const char* non_finite = nullptr);
 
@@ -112,8 +112,9 @@ class JsonValue {
 class JsonObject {
  public:
   JsonObject();
-  /// The value at `path`, creating the objects on the way. std::invalid_argument (naming `what`
-  /// and the path) for an empty path, a path given twice, or one inside a value.
+  /// The value at `path`, creating the objects on the way. Requires a non-empty path, given
+  /// once and not inside a value (InternalError naming `what` and the path otherwise: the paths
+  /// are the code's, the table builders').
   void set(const std::vector<std::string>& path, JsonValue value, const std::string& what = "JSON");
   /// Renders the object at `path` ({}: this one, which need not have members yet) with one member
   /// per line.
@@ -151,9 +152,9 @@ class Table {
   /// `key`: the table's key in report.json (paper/tables.yaml), `title` its heading.
   Table(std::string key, std::string title, std::vector<Column> columns, JsonLayout layout = JsonLayout::kTree);
 
-  /// Appends a row: one cell per column (else std::invalid_argument naming the table and both
-  /// counts), and its JSON leaves. A leaf whose path is a prefix of another leaf's, or equal to
-  /// one, is std::invalid_argument (a value cannot also be an object); so is an empty path.
+  /// Appends a row: one cell per column, and its JSON leaves. Requires the counts to match and no
+  /// leaf's path to be a prefix of another leaf's or equal to one (a value cannot also be an
+  /// object), nor empty: InternalError naming the table otherwise (a table builder's bug).
   void add_row(std::vector<Cell> cells, std::vector<JsonLeaf> json = {});
 
   const std::string& key() const { return key_; }

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "math/demand.h"
+
 namespace ridesense::multibody {
 namespace {
 
@@ -104,9 +106,8 @@ std::vector<CornerTravelPoint> sweep_corner_travel(const VehicleModel& model,
                                                    const StaticEquilibrium& eq, int corner,
                                                    double travel_min, double travel_max,
                                                    int points) {
-  if (corner < 0 || corner >= vehicle::kNumCorners)
-    throw std::invalid_argument("sweep_corner_travel: corner " + std::to_string(corner) +
-                                " is not in 0..3 (FL, FR, RL, RR)");
+  RIDESENSE_DEMAND(corner >= 0 && corner < vehicle::kNumCorners,
+                   "sweep_corner_travel: corner " + std::to_string(corner) + " is not in 0..3 (FL, FR, RL, RR)");
   if (points < 2)
     throw std::invalid_argument("sweep_corner_travel: points = " + std::to_string(points) +
                                 ", expected at least 2");

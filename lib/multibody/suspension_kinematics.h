@@ -60,8 +60,9 @@ struct CornerTravelPoint {
 /// The position problem is continued from the static pose outwards in steps of at most 1 cm,
 /// so every point is on the design assembly branch and the result does not depend on the
 /// spacing.
-/// Throws std::invalid_argument for a bad corner, points < 2, travel_min >= travel_max,
-/// non-finite travels or an unconverged `eq`; std::runtime_error naming the corner and the
+/// Requires corner 0..3 (InternalError otherwise). Throws std::invalid_argument for points < 2,
+/// travel_min >= travel_max, non-finite travels (flags of mbsim kinematics) or an unconverged
+/// `eq`; std::runtime_error naming the corner and the
 /// travel when an evaluation fails (e.g. the travel is beyond what the mechanism allows and
 /// the position problem has no solution).
 std::vector<CornerTravelPoint> sweep_corner_travel(const VehicleModel& model,

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "io/hdf5_file.h"
+#include "math/demand.h"
 #include "pipeline/estimation.h"
 
 namespace ridesense::pipeline {
@@ -29,7 +30,8 @@ double gamma_p_series(double a, double x) {
     sum += term;
     if (std::fabs(term) < std::fabs(sum) * kGammaEps) return sum * std::exp(log_gamma_prefactor(a, x));
   }
-  throw std::logic_error("regularized_gamma_p: the series did not converge");
+  RIDESENSE_DEMAND(false, "regularized_gamma_p: the series did not converge (a = " + std::to_string(a) +
+                              ", x = " + std::to_string(x) + ")");
 }
 
 /// Q(a, x) = 1 - P(a, x) by its continued fraction (modified Lentz), for x >= a + 1.
@@ -47,7 +49,8 @@ double gamma_q_fraction(double a, double x) {
     h *= step;
     if (std::fabs(step - 1.0) < kGammaEps) return h * std::exp(log_gamma_prefactor(a, x));
   }
-  throw std::logic_error("regularized_gamma_p: the continued fraction did not converge");
+  RIDESENSE_DEMAND(false, "regularized_gamma_p: the continued fraction did not converge (a = " +
+                              std::to_string(a) + ", x = " + std::to_string(x) + ")");
 }
 
 /// Standard normal quantile, Abramowitz and Stegun 26.2.23 (|error| < 4.5e-4): only the start
@@ -117,7 +120,8 @@ double chi_square_quantile(double p, double dof) {
     if (std::fabs(next - x) <= 1e-13 * next) return next;
     x = next;
   }
-  throw std::logic_error("chi_square_quantile: no convergence");
+  RIDESENSE_DEMAND(false, "chi_square_quantile: no convergence (p = " + std::to_string(p) +
+                              ", dof = " + std::to_string(dof) + ")");
 }
 
 double NormalisedErrorMean::band_low() const {

@@ -27,13 +27,15 @@ namespace ridesense::pipeline {
 
 /// The regularised lower incomplete gamma function P(a, x) = gamma(a, x) / Gamma(a), a > 0,
 /// x >= 0 (series for x < a + 1, Lentz continued fraction of Q = 1 - P otherwise; relative
-/// accuracy about 1e-14 for a up to 1e6). Throws std::invalid_argument outside the domain.
+/// accuracy about 1e-14 for a up to 1e6). Throws std::invalid_argument outside the domain;
+/// InternalError if the series or the fraction did not converge (max_terms is too small).
 double regularized_gamma_p(double a, double x);
 
 /// The p-quantile of the chi-square distribution with `dof` degrees of freedom (dof > 0, any
 /// real; 0 < p < 1): the x with P(dof / 2, x / 2) = p, by Newton's method from the
 /// Wilson-Hilferty approximation, kept inside a bisection bracket. Relative accuracy 1e-12.
-/// Throws std::invalid_argument outside the domain.
+/// Throws std::invalid_argument outside the domain; InternalError if Newton's method with its
+/// bisection bracket did not converge in 200 steps.
 double chi_square_quantile(double p, double dof);
 
 /// The mean of one normalised squared error (NIS or NEES) over a run, against its expectation.

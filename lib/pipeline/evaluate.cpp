@@ -9,6 +9,7 @@
 
 #include "io/hdf5_file.h"
 #include "io/reference_file.h"
+#include "math/demand.h"
 #include "pipeline/generate.h"
 
 namespace ridesense::pipeline {
@@ -70,9 +71,8 @@ Metric metric_from_key(const std::string& key) {
 }
 
 RideSignals ride_signals(const std::vector<double>& time, const std::vector<reduced::StateVec>& states) {
-  if (time.size() != states.size())
-    throw std::invalid_argument("ride_signals: " + std::to_string(time.size()) + " times for " +
-                                std::to_string(states.size()) + " states");
+  RIDESENSE_DEMAND(time.size() == states.size(), "ride_signals: " + std::to_string(time.size()) + " times for " +
+                                                     std::to_string(states.size()) + " states");
   RideSignals s;
   s.time = time;
   const std::size_t n = states.size();

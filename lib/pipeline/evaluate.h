@@ -55,7 +55,8 @@ struct RideSignals {
 };
 
 /// From the 30-entry states of eq. 53 (an estimate, or a truth built by truth_states(), or an
-/// open-loop trajectory, whose contact heights are the road input and not compared).
+/// open-loop trajectory, whose contact heights are the road input and not compared). Requires
+/// one time per state (InternalError otherwise).
 RideSignals ride_signals(const std::vector<double>& time, const std::vector<reduced::StateVec>& states);
 /// From a reference file's truth tables.
 RideSignals reference_signals(const io::ReferenceFile& ref);

@@ -14,6 +14,7 @@
 #include "estimation/measurement.h"
 #include "estimation/observability.h"
 #include "io/paper_tables.h"
+#include "math/types.h"
 #include "reduced/reduced_model.h"
 
 namespace ridesense::pipeline {
@@ -24,7 +25,7 @@ struct ObservabilityOptions {
   double stride = 0.05;    ///< time between sampled states [s] (rounded to whole samples, >= 1)
   double tolerance = estimation::kObservabilityTolerance;  ///< the reported rank's tolerance
   std::vector<double> sensitivity = {1e-6, 1e-8, 1e-10};   ///< tolerances of the sensitivity study
-  double gravity = 9.81;   ///< [m/s^2]
+  double gravity = kStandardGravity;  ///< [m/s^2]
   double time_step = 1e-3; ///< dt of the estimator's time update whose A is analysed [s]
   /// Scale D by the dataset's spread (std of each state over the sampled states, floored at 1e-3
   /// of the physical scale) instead of estimation::physical_state_scale().

@@ -1,18 +1,24 @@
 // Covariance faults of the EKF: a filter whose covariance stops being a covariance (indefinite,
 // not finite) must stop with a diagnostic naming the failing check and the time, leave no
 // half-updated state behind, and hand back the output up to the last good step, so that a
-// caller (ekf-run, tuneq) reports the run as failed instead of writing garbage. Settings that
-// validate() refuses (negative R or Q) are forced past it here on purpose: the filter must
-// check every update itself (ekf.h).
+// caller (ekf-run, tuneq) reports the run as failed instead of writing garbage. The measurement
+// update's checks are tested on their own (KalmanUpdate); the 30-state filter only takes
+// settings that validate() accepts (its constructor demands them: a negative R or Q is a
+// caller's bug, InternalError), so there a fault is brought in by a non-finite measurement.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "estimation/ekf.h"
 #include "estimation/filter_run.h"
 #include "estimation/kalman_update.h"
+#include "math/demand.h"
 #include "paper_model.h"
 
 namespace ridesense::estimation {
@@ -115,34 +121,114 @@ TEST_F(CovarianceFaultEkf, TheValidSettingsRunCleanly) {
   EXPECT_EQ(out.update_time.size(), 10u);
 }
 
-TEST_F(CovarianceFaultEkf, ANegativeMeasurementVarianceStopsTheFirstUpdateWithItsTime) {
+// ---- the filter's contract: settings it is given are valid, measurements have its rows --------
+
+TEST_F(CovarianceFaultEkf, SettingsThatValidateRefusesAreAnInternalErrorOfTheConstructor) {
+  std::vector<std::pair<std::string, EkfSettings>> cases;
+  cases.emplace_back("negative R", settings());
+  cases.back().second.noise_variance[0] = -1.0;  // accel_y
+  cases.emplace_back("negative P0", settings());
+  cases.back().second.initial_covariance(StateIndex::kDlDot, StateIndex::kDlDot) = -1e-2;
+  cases.emplace_back("indefinite Q", settings());
+  cases.back().second.process_noise(StateIndex::kZ, StateIndex::kZ) = -1e-3;
+  cases.emplace_back("R of another size", settings());
+  cases.back().second.noise_variance = MeasVec::Constant(12, 1e-4);
+  cases.emplace_back("time step 0", settings());
+  cases.back().second.time_step = 0.0;
+  for (const auto& [name, s] : cases) {
+    const std::string reason = s.validate();
+    ASSERT_NE(reason, "") << name;
+    try {
+      Ekf ekf(*model_, s);
+      ADD_FAILURE() << name << ": the constructor took settings validate() refuses";
+    } catch (const InternalError& e) {
+      EXPECT_TRUE(contains(e.what(), "EKF settings: " + reason)) << name << ": " << e.what();
+      EXPECT_TRUE(contains(e.what(), "lib/estimation/ekf.cpp:")) << e.what();
+    }
+    EXPECT_THROW(run_filter(*model_, s, still_measurements(settings(), 11), 40), InternalError) << name;
+  }
+}
+
+TEST_F(CovarianceFaultEkf, MoreRowsThanTheCapAreRefused) {
   EkfSettings s = settings();
-  s.noise_variance[0] = -1.0;  // accel_y: refused by validate(), forced here
-  ASSERT_NE(s.validate(), "");
+  // 4 + 4 x 4 = 20 rows: the cap itself is allowed ...
+  s.measurements = make_measurement_set("imu+dl+dl+dl+dl");
+  ASSERT_EQ(s.measurements.size(), kMaxMeasurementRows);
+  s.noise_variance = MeasVec::Constant(kMaxMeasurementRows, 1e-4);
+  EXPECT_EQ(s.validate(), "");
+  // ... one more is not: the set says so as bad input (a set can be named in a tuning file),
+  // a set made by hand is refused by validate() and by the filter, before any storage overflows.
+  EXPECT_THROW(make_measurement_set("imu+dl+dl+dl+dl+zcg"), std::invalid_argument);
+  s.measurements.rows.push_back({Component::kCentreOfGravityDummy, -1});
+  EXPECT_EQ(s.validate(), "21 measurement rows (at most 20)");
+  EXPECT_THROW((void)Ekf(*model_, s), InternalError);
+  MeasVec h;
+  EXPECT_THROW(measure(*model_, s.measurements, s.gravity, model_->static_state(), &h, nullptr), InternalError);
+}
+
+TEST_F(CovarianceFaultEkf, AMeasurementOfAnotherSizeIsAnInternalErrorAndChangesNothing) {
+  const EkfSettings s = settings();
   Ekf ekf(*model_, s);
   for (int n = 0; n < s.update_every; ++n) ASSERT_TRUE(ekf.predict()) << ekf.error();
   const StateVec x_before = ekf.state();
-  const UpdateResult r = ekf.update(still_measurements(s, 2)[1]);
+  const StateMat p_before = ekf.covariance();
+  const MeasVec y = still_measurements(s, 2)[1];
+  ASSERT_EQ(y.size(), 13);
+  for (const int size : {12, 14}) {
+    MeasVec wrong = MeasVec::Zero(size);
+    wrong.head(std::min(size, 13)) = y.head(std::min(size, 13));
+    try {
+      (void)ekf.update(wrong);
+      ADD_FAILURE() << "update() took " << size << " values for 13 rows";
+    } catch (const InternalError& e) {
+      EXPECT_TRUE(contains(e.what(), std::to_string(size) + " measured values for the 13 rows of 'imu'")) << e.what();
+    }
+  }
+  EXPECT_EQ(ekf.state(), x_before);
+  EXPECT_EQ(ekf.covariance(), p_before);
+  EXPECT_TRUE(ekf.update(y).ok);  // and the filter goes on
+}
+
+TEST(KalmanUpdateContract, SizesThatDoNotMatchAreAnInternalError) {
+  TwoStates t;
+  KalmanUpdate<2> update;
+  const KalmanUpdate<2>::MVec two = KalmanUpdate<2>::MVec::Ones(2);
+  EXPECT_THROW(update.apply(&t.x, &t.p, two, t.hx, t.h, t.r), InternalError);  // y of 2 for 1 row
+  EXPECT_THROW(update.apply(&t.x, &t.p, t.y, two, t.h, t.r), InternalError);   // h
+  EXPECT_THROW(update.apply(&t.x, &t.p, t.y, t.hx, t.h, two), InternalError);  // R
+  EXPECT_THROW(update.apply(&t.x, &t.p, t.y, t.hx, KalmanUpdate<2>::HMat(0, 2), t.r), InternalError);
+  EXPECT_EQ(t.x, TwoStates().x);
+}
+
+// ---- numerical faults of the 30-state filter -------------------------------------------------
+
+TEST_F(CovarianceFaultEkf, ANonFiniteMeasurementStopsTheUpdateWithItsTimeAndTheSizeOfP) {
+  const EkfSettings s = settings();
+  Ekf ekf(*model_, s);
+  for (int n = 0; n < s.update_every; ++n) ASSERT_TRUE(ekf.predict()) << ekf.error();
+  MeasVec y = still_measurements(s, 2)[1];
+  y[0] = std::numeric_limits<double>::quiet_NaN();  // accel_y
+  const UpdateResult r = ekf.update(y);
   ASSERT_FALSE(r.ok);
   // The check, the time of the update and the size of P, in one line.
-  EXPECT_TRUE(contains(r.error, "innovation covariance S not positive definite")) << r.error;
+  EXPECT_TRUE(contains(r.error, "non-finite state or covariance after the update")) << r.error;
   EXPECT_TRUE(contains(r.error, "at t = 0.0040 s")) << r.error;
   EXPECT_TRUE(contains(r.error, "min diag P = ")) << r.error;
   EXPECT_EQ(ekf.error(), r.error);
-  EXPECT_EQ(ekf.state(), x_before);  // the refused update changed nothing
 }
 
-TEST_F(CovarianceFaultEkf, ANegativeInitialVarianceIsCaughtAtTheFirstUpdate) {
-  EkfSettings s = settings();
-  s.initial_covariance(StateIndex::kDlDot, StateIndex::kDlDot) = -1e-2;  // not a covariance
-  ASSERT_NE(s.validate(), "");
-  const FilterOutput out = run_filter(*model_, s, still_measurements(s, 11), 40);
+/// Measurements at rest, with update `bad` (1 = the first, at t = 4 ms) not finite.
+std::vector<MeasVec> with_a_non_finite_update(std::vector<MeasVec> ys, std::size_t bad) {
+  ys[bad][1] = std::numeric_limits<double>::infinity();  // accel_z
+  return ys;
+}
+
+TEST_F(CovarianceFaultEkf, AFailedFirstUpdateEndsTheOutputAtTheLastGoodStep) {
+  const EkfSettings s = settings();
+  const FilterOutput out = run_filter(*model_, s, with_a_non_finite_update(still_measurements(s, 11), 1), 40);
   ASSERT_FALSE(out.ok);
-  EXPECT_TRUE(contains(out.error, "positive definite")) << out.error;
+  EXPECT_TRUE(contains(out.error, "non-finite")) << out.error;
   EXPECT_TRUE(contains(out.error, "at t = 0.0040 s")) << out.error;
-  // (Its diagonal may well be positive by then: the time update spreads the negative variance
-  // into correlations, so "min diag P" need not show the fault; the check is on P as a whole.)
-  EXPECT_TRUE(contains(out.error, "min diag P = ")) << out.error;
   // The output stops at the last good step: t = 0, 1, 2, 3 ms (the 4th step's update failed).
   ASSERT_EQ(out.time.size(), 4u);
   EXPECT_NEAR(out.time.back(), 0.003, 1e-12);
@@ -151,24 +237,19 @@ TEST_F(CovarianceFaultEkf, ANegativeInitialVarianceIsCaughtAtTheFirstUpdate) {
   EXPECT_EQ(out.variance.size(), out.time.size());
 }
 
-TEST_F(CovarianceFaultEkf, AnIndefiniteProcessNoiseIsCaughtWhereItBitesWithTheStepRecoverable) {
-  // A negative variance of z_CG in Q: P loses definiteness a little more with every time update;
-  // the filter must stop at the first update that sees it, at a time consistent with its output.
-  EkfSettings s = settings();
-  s.process_noise(StateIndex::kZ, StateIndex::kZ) = -1e-3;
-  ASSERT_NE(s.validate(), "");
+TEST_F(CovarianceFaultEkf, AFailureLaterInTheRunIsReportedWithTheStepRecoverable) {
+  // The filter must stop at the update that fails, at a time consistent with its output.
+  const EkfSettings s = settings();
   const long steps = 400;
-  const FilterOutput out = run_filter(*model_, s, still_measurements(s, steps / 4 + 1), steps);
+  const FilterOutput out =
+      run_filter(*model_, s, with_a_non_finite_update(still_measurements(s, steps / 4 + 1), 7), steps);
   ASSERT_FALSE(out.ok);
-  EXPECT_TRUE(contains(out.error, "positive definite")) << out.error;
   // The failing step n is the one after the last recorded sample: t = n dt.
   const long n = static_cast<long>(out.time.size());
-  ASSERT_GE(n, 4);
-  ASSERT_LT(n, steps);
+  EXPECT_EQ(n, 7 * s.update_every);
   char at[40];
   std::snprintf(at, sizeof at, "at t = %.4f s", n * s.time_step);
   EXPECT_TRUE(contains(out.error, at)) << out.error << " (expected " << at << ")";
-  EXPECT_EQ(n % s.update_every, 0) << "a definiteness failure belongs to a measurement update";
   EXPECT_EQ(out.update_time.size(), static_cast<std::size_t>(n / s.update_every - 1));
 }
 
@@ -188,13 +269,12 @@ TEST_F(CovarianceFaultEkf, ANonFiniteStateStopsTheTimeUpdateWithItsTime) {
 TEST_F(CovarianceFaultEkf, AReusedOutputAfterAFailedAndALongerRunEqualsFreshOnes) {
   // ekf-run's workers reuse one FilterOutput: nothing of an earlier run may leak into the next.
   const EkfSettings good = settings();
-  EkfSettings bad = settings();
-  bad.initial_covariance(StateIndex::kDlDot, StateIndex::kDlDot) = -1e-2;
+  const std::vector<MeasVec> bad = with_a_non_finite_update(still_measurements(good, 11), 1);
   FilterOutput reused;
   run_filter(*model_, good, still_measurements(good, 101), 400, &reused);  // a longer run first
   ASSERT_TRUE(reused.ok);
-  run_filter(*model_, bad, still_measurements(bad, 11), 40, &reused);
-  const FilterOutput fresh_bad = run_filter(*model_, bad, still_measurements(bad, 11), 40);
+  run_filter(*model_, good, bad, 40, &reused);
+  const FilterOutput fresh_bad = run_filter(*model_, good, bad, 40);
   EXPECT_FALSE(reused.ok);
   EXPECT_EQ(reused.error, fresh_bad.error);
   EXPECT_EQ(reused.time, fresh_bad.time);

@@ -319,32 +319,6 @@ TEST_F(EkfModelTest, StructuredCovariancePropagationEqualsTheDenseProduct) {
   EXPECT_LT((propagate_covariance(factors, p) - dense).cwiseAbs().maxCoeff(), 1e-10 * dense.cwiseAbs().maxCoeff());
 }
 
-TEST_F(EkfModelTest, ALostPositiveDefinitenessStopsTheFilterWithADiagnostic) {
-  EkfSettings s;
-  s.measurements = estimator_measurements(1);
-  s.noise_variance = MeasVec::Constant(s.measurements.size(), 1e-4);
-  s.initial_state = model_->static_state();
-  s.process_noise = StateMat::Zero();
-  s.process_noise(StateIndex::kZ, StateIndex::kZ) = -1.0;  // not a covariance
-  EXPECT_FALSE(s.validate().empty());  // validate() would refuse it ...
-  Ekf ekf(*model_, s);                  // ... the filter itself still checks every update
-  bool stopped = false;
-  for (int n = 1; n <= 40 && !stopped; ++n) {
-    ASSERT_TRUE(ekf.predict());
-    if (n % 4 == 0) {
-      MeasVec h;
-      measure(*model_, s.measurements, 9.81, ekf.state(), &h, nullptr);
-      const UpdateResult r = ekf.update(h);
-      if (!r.ok) {
-        stopped = true;
-        EXPECT_NE(r.error.find("positive definite"), std::string::npos) << r.error;
-        EXPECT_NE(r.error.find("t = "), std::string::npos) << r.error;
-      }
-    }
-  }
-  EXPECT_TRUE(stopped);
-}
-
 }  // namespace
 }  // namespace ridesense::estimation
 

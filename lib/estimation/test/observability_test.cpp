@@ -7,6 +7,8 @@
 #include <Eigen/QR>
 #include <gtest/gtest.h>
 
+#include "math/demand.h"
+
 namespace ridesense::estimation {
 namespace {
 
@@ -245,10 +247,10 @@ TEST(ObservabilityTest, BadInputsAreRejected) {
   EXPECT_THROW(analyse_observability_generator(f, h, ones, 0.0), std::invalid_argument);
   EXPECT_THROW(analyse_observability_generator(f, h, ones, 1.0), std::invalid_argument);
   EXPECT_THROW(analyse_observability_generator(f, h, -ones, kTol), std::invalid_argument);
-  EXPECT_THROW(analyse_observability_generator(f, h, VectorXd::Ones(2), kTol), std::invalid_argument);
-  EXPECT_THROW(analyse_observability_generator(f, unit_row(4, 0), VectorXd::Ones(3), kTol),
-               std::invalid_argument);
-  EXPECT_THROW(analyse_observability(f, h, 0.0, ones, kTol), std::invalid_argument);
+  // Sizes that do not match and a time step <= 0 are the caller's bug, not input.
+  EXPECT_THROW(analyse_observability_generator(f, h, VectorXd::Ones(2), kTol), InternalError);
+  EXPECT_THROW(analyse_observability_generator(f, unit_row(4, 0), VectorXd::Ones(3), kTol), InternalError);
+  EXPECT_THROW(analyse_observability(f, h, 0.0, ones, kTol), InternalError);
   MatrixXd bad = f;
   bad(0, 0) = std::nan("");
   EXPECT_THROW(analyse_observability_generator(bad, h, ones, kTol), std::invalid_argument);

@@ -7,9 +7,10 @@
 
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "math/demand.h"
 
 namespace ridesense::evaluation {
 namespace {
@@ -65,8 +66,8 @@ TEST(FormatNumber, NonFiniteValuesGiveTheCallersWord) {
 }
 
 TEST(FormatNumber, RejectsDigitsOutOfRange) {
-  EXPECT_THROW(format_number(1.0, -1), std::invalid_argument);
-  EXPECT_THROW(format_number(1.0, 18), std::invalid_argument);
+  EXPECT_THROW(format_number(1.0, -1), InternalError);
+  EXPECT_THROW(format_number(1.0, 18), InternalError);
 }
 
 TEST(Cell, EachKindInEachRendering) {
@@ -152,16 +153,16 @@ TEST(Table, TextsAreEscapedForTheirFormat) {
 
 TEST(Table, RowChecks) {
   Table t("table6", "t", {{"a", "a"}, {"b", "b"}});
-  EXPECT_THROW(t.add_row({Cell::number(1)}), std::invalid_argument);
+  EXPECT_THROW(t.add_row({Cell::number(1)}), InternalError);
   t.add_row({Cell::number(1), Cell::number(2)}, {{{"roll", "rmse"}, JsonValue::number(1)}});
   // the same key path again, a value under a value, an object replaced by a value, no path
   EXPECT_THROW(t.add_row({Cell::number(1), Cell::number(2)}, {{{"roll", "rmse"}, JsonValue::number(2)}}),
-               std::invalid_argument);
+               InternalError);
   EXPECT_THROW(t.add_row({Cell::number(1), Cell::number(2)}, {{{"roll", "rmse", "x"}, JsonValue::number(2)}}),
-               std::invalid_argument);
+               InternalError);
   EXPECT_THROW(t.add_row({Cell::number(1), Cell::number(2)}, {{{"roll"}, JsonValue::number(2)}}),
-               std::invalid_argument);
-  EXPECT_THROW(t.add_row({Cell::number(1), Cell::number(2)}, {{{}, JsonValue::number(2)}}), std::invalid_argument);
+               InternalError);
+  EXPECT_THROW(t.add_row({Cell::number(1), Cell::number(2)}, {{{}, JsonValue::number(2)}}), InternalError);
   EXPECT_EQ(t.rows(), 1u);  // a refused row is not added
   EXPECT_EQ(t.json(), "{\"roll\": {\"rmse\": 1}}");
 }
@@ -202,9 +203,9 @@ TEST(JsonObject, ACopyDoesNotShareLaterChanges) {
   b.expand();
   EXPECT_EQ(a.render(), "{\"x\": 1}");
   EXPECT_EQ(b.render(), "{\n  \"x\": 1,\n  \"y\": 2\n}");
-  EXPECT_THROW(a.set({"x"}, JsonValue::number(3)), std::invalid_argument);
-  EXPECT_THROW(a.set({"x", "z"}, JsonValue::number(3)), std::invalid_argument);
-  EXPECT_THROW(a.set({}, JsonValue::number(3)), std::invalid_argument);
+  EXPECT_THROW(a.set({"x"}, JsonValue::number(3)), InternalError);
+  EXPECT_THROW(a.set({"x", "z"}, JsonValue::number(3)), InternalError);
+  EXPECT_THROW(a.set({}, JsonValue::number(3)), InternalError);
 }
 
 TEST(ComparisonCells, OursBesideThePaperWithTheRatio) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "multibody/chassis_kinematics.h"
+#include "math/demand.h"
 #include "multibody/static_equilibrium.h"
 #include "paper_vehicle.h"
 
@@ -164,7 +165,7 @@ TEST_F(SuspensionKinematicsTest, TravelBeyondTheMechanismThrowsNamingTheCorner) 
 }
 
 TEST_F(SuspensionKinematicsTest, BadArgumentsAreRejected) {
-  EXPECT_THROW(sweep_corner_travel(model_, equilibrium_, 4, -0.01, 0.01, 3), std::invalid_argument);
+  EXPECT_THROW(sweep_corner_travel(model_, equilibrium_, 4, -0.01, 0.01, 3), InternalError);
   EXPECT_THROW(sweep_corner_travel(model_, equilibrium_, 0, -0.01, 0.01, 1), std::invalid_argument);
   EXPECT_THROW(sweep_corner_travel(model_, equilibrium_, 0, 0.01, -0.01, 3), std::invalid_argument);
   StaticEquilibrium unconverged = equilibrium_;

@@ -11,3 +11,9 @@ add_executable(observability observability.cpp)
 target_link_libraries(observability PRIVATE ridesense::pipeline CLI11::CLI11)
 add_executable(evaluate evaluate.cpp)
 target_link_libraries(evaluate PRIVATE ridesense::pipeline CLI11::CLI11)
+
+# run_main() and the other shared command-line handling (cli_common.h).
+ridesense_add_test(run_main_test test/run_main_test.cpp LIBS ridesense::pipeline CLI11::CLI11)
+if(RIDESENSE_BUILD_TESTS)
+  target_include_directories(run_main_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()

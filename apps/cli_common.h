@@ -2,15 +2,61 @@
 #pragma once
 
 #include <charconv>
+#include <exception>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "io/config_error.h"
+#include "io/hdf5_file.h"
+#include "math/demand.h"
+
 namespace ridesense::apps {
 
-inline constexpr int kExitRunFailed = 1;  ///< a run failed (the filter stopped, a write failed)
-inline constexpr int kExitBadInput = 2;   ///< bad input: one line naming the file, key and value
+// Exit statuses: one meaning each (docs/architecture.md, "Errors and exit codes").
+inline constexpr int kExitRunFailed = 1;       ///< a run failed (the filter stopped, a write failed)
+inline constexpr int kExitBadInput = 2;        ///< bad input: one line naming the file, key and value
+inline constexpr int kExitInternalError = 70;  ///< a bug in ridesense (EX_SOFTWARE of sysexits.h)
+
+/// What an io::Hdf5Error that reaches run_main() means for a tool.
+enum class Hdf5Errors {
+  kBadInput,   ///< the tool reads HDF5 files given to it: a file that cannot be read is bad input
+  kRunFailed,  ///< mbsim reads none outside `summary` (which reports each file itself): a write failed
+};
+
+/// Runs `body` (the command, after parse_command_line; returns the exit status) and turns what
+/// it throws into one line on stderr, "<tool>: <what>", and the exit status:
+///   ridesense::InternalError    kExitInternalError, as "<tool>: internal error: <what>" and a
+///                               second line asking to report it (a broken invariant, never input)
+///   io::ConfigError             kExitBadInput (a config file: file, line, key, value)
+///   std::invalid_argument       kExitBadInput (a flag, a file or folder, a mismatch of inputs)
+///   io::Hdf5Error               kExitBadInput or kExitRunFailed, as `hdf5` says
+///   any other std::exception    kExitRunFailed (a run or a write failed)
+template <class Body>
+int run_main(const std::string& tool, Body&& body, Hdf5Errors hdf5 = Hdf5Errors::kBadInput) {
+  try {
+    return body();
+  } catch (const InternalError& e) {
+    std::cerr << tool << ": internal error: " << e.what() << "\n"
+              << tool << ": this is a bug in ridesense, not a problem with the input; please report it "
+              << "with the command line that led to it\n";
+    return kExitInternalError;
+  } catch (const io::ConfigError& e) {
+    std::cerr << tool << ": " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << tool << ": " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const io::Hdf5Error& e) {
+    std::cerr << tool << ": " << e.what() << "\n";
+    return hdf5 == Hdf5Errors::kBadInput ? kExitBadInput : kExitRunFailed;
+  } catch (const std::exception& e) {
+    std::cerr << tool << ": " << e.what() << "\n";
+    return kExitRunFailed;
+  }
+}
 
 /// An integer flag's lower bound, as "--jobs: must be >= 1 (got 0)" (CLI11's PositiveNumber
 /// would say "Value 0 not in range 0.000000 to 1797...(309 digits)"). Text that is not an

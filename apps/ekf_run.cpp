@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
                "reference, model, tuning, overrides and noise scales is reused)");
   app.add_flag("-q,--quiet", quiet, "no progress line");
   if (const int status = apps::parse_command_line(app, "ekf-run", argc, argv); status >= 0) return status;
-  try {
+  const auto command = [&]() -> int {
     const std::pair<const char*, double> scales[] = {{"--noise-scale", noise_scale},
                                                      {"--imu-noise-scale", options.noise.imu},
                                                      {"--deflection-noise-scale", options.noise.deflection}};
@@ -109,18 +109,7 @@ int main(int argc, char** argv) {
         std::printf("FAILED %s %s: %s\n", r.estimator.c_str(), r.id.c_str(), r.error.c_str());
         std::cerr << "ekf-run: FAILED " << r.estimator << " " << r.id << ": " << r.error << "\n";
       }
-    return summary.failed() == 0 ? 0 : 1;
-  } catch (const io::ConfigError& e) {
-    std::cerr << "ekf-run: " << e.what() << "\n";
-    return apps::kExitBadInput;
-  } catch (const io::Hdf5Error& e) {
-    std::cerr << "ekf-run: " << e.what() << "\n";
-    return apps::kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "ekf-run: " << e.what() << "\n";
-    return apps::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "ekf-run: " << e.what() << "\n";
-    return 1;
-  }
+    return summary.failed() == 0 ? 0 : apps::kExitRunFailed;
+  };
+  return apps::run_main("ekf-run", command);
 }

@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   tab->add_option("--runs-csv", runs_csv_path, "also write the per-run errors as CSV here");
 
   if (const int status = apps::parse_command_line(app, "evaluate", argc, argv); status >= 0) return status;
-  try {
+  const auto command = [&]() -> int {
     if (*rep) {
       // The output folder first (a file in the way, a read-only folder fail here, exit 1), then
       // the results; the progress lines go to stdout, so that an error is the only line on stderr.
@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
       std::cout << r.markdown();
       const auto problems = pipeline::check_report_keys(r.json(), report.paper_path);
       for (const auto& p : problems) std::cerr << "evaluate: report.json: " << p << "\n";
-      return problems.empty() ? 0 : 1;
+      return problems.empty() ? 0 : apps::kExitRunFailed;
     }
     pipeline::ReferenceSet refs(reference_dir);
     std::vector<std::string> files;
@@ -115,17 +115,6 @@ int main(int argc, char** argv) {
     if (!csv_path.empty()) io::write_file_atomically(csv_path, table.csv());
     if (!runs_csv_path.empty()) io::write_file_atomically(runs_csv_path, pipeline::runs_csv(runs, relative));
     return 0;
-  } catch (const io::ConfigError& e) {
-    std::cerr << "evaluate: " << e.what() << "\n";
-    return apps::kExitBadInput;
-  } catch (const io::Hdf5Error& e) {
-    std::cerr << "evaluate: " << e.what() << "\n";
-    return apps::kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "evaluate: " << e.what() << "\n";
-    return apps::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "evaluate: " << e.what() << "\n";
-    return 1;
-  }
+  };
+  return apps::run_main("evaluate", command);
 }

@@ -2,9 +2,8 @@
 //   fitmodel fit       coefficients -> models/reduced.yaml (+ samples CSV for scripts/plot_fit.py)
 //   fitmodel openloop  the reduced model against every reference run: the paper's Table 6
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <thread>
 
@@ -13,32 +12,12 @@
 #include "cli_common.h"
 
 #include "io/config_loader.h"
-#include "io/hdf5_file.h"
 #include "io/reduced_model_file.h"
-#include "io/reference_file.h"
-#include "io/text_file.h"
-#include "pipeline/generate.h"
+#include "pipeline/fit_model.h"
 #include "pipeline/openloop.h"
 #include "reduced/fit.h"
 
-namespace {
-
 using namespace ridesense;
-constexpr int kExitFailed = apps::kExitRunFailed;
-using apps::kExitBadInput;
-
-void write_samples_csv(const std::string& path, const reduced::FitResult& fit) {
-  std::string csv = "corner,travel_m,strut_length_m,quantity,multibody,polynomial\n";
-  char line[256];
-  for (const auto& s : fit.samples) {
-    std::snprintf(line, sizeof line, "%s,%.17g,%.17g,%s,%.17g,%.17g\n", vehicle::kCornerNames[s.corner],
-                  s.travel, s.strut_length, s.quantity.c_str(), s.multibody, s.polynomial);
-    csv += line;
-  }
-  io::write_file_atomically(path, csv, "fit samples CSV");
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -100,50 +79,14 @@ int main(int argc, char** argv) {
   ol->add_flag("--no-trajectories", no_trajectories, "do not write per-run open-loop files");
 
   if (const int status = apps::parse_command_line(app, "fitmodel", argc, argv); status >= 0) return status;
-  try {
+  const auto command = [&]() -> int {
     if (*fit) {
-      const io::LoadedVehicle vehicle = io::load_vehicle(vehicle_path);
-      pipeline::check_vehicle_assembles(vehicle);
-      const auto t0 = std::chrono::steady_clock::now();
-      const multibody::VehicleModel model(vehicle.parameters);
-      const reduced::FitResult result = reduced::fit_reduced_model(model, options);
-      io::FitProvenance prov;
-      prov.vehicle_path = vehicle_path;
-      prov.vehicle_hash = vehicle.hash;
-      prov.tool_version = io::kToolVersion;
-      prov.travel_min = options.travel_min;
-      prov.travel_max = options.travel_max;
-      prov.travel_points = options.travel_points;
-      prov.constraint_heave = options.constraint_heave;
-      prov.constraint_roll = options.constraint_roll;
-      prov.constraint_pitch = options.constraint_pitch;
-      prov.constraint_wheel = options.constraint_wheel;
-      prov.constraint_samples = options.constraint_samples;
-      prov.constraint_seed = options.seed;
-      for (int i = 0; i < 4; ++i) {
-        const auto& r = result.residuals[i];
-        auto& p = prov.residuals[i];
-        p.motion_ratio_rms = r.motion_ratio_rms;
-        p.motion_ratio_max = r.motion_ratio_max;
-        p.inverse_mass_rms = r.inverse_mass_rms;
-        p.inverse_mass_max = r.inverse_mass_max;
-        p.constraint_rms = r.constraint_rms;
-        p.constraint_max = r.constraint_max;
-      }
-      // The samples first: the model is what the next stage reads, so it is written last and
-      // only if everything before it succeeded (G11).
-      if (!samples_path.empty()) write_samples_csv(samples_path, result);
-      io::write_reduced_model_file(model_path, result.parameters, prov);
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("fitmodel: wrote %s (vehicle hash %s) in %.2f s\n", model_path.c_str(), vehicle.hash.c_str(), wall);
-      std::printf("%-6s %10s %10s %10s %10s %12s %12s\n", "corner", "dl_st [m]", "a_i [m]", "b_i [m]", "MR_st",
-                  "MR rms res", "f* rms [m]");
-      for (int i = 0; i < 4; ++i) {
-        const auto& c = result.parameters.corners[i];
-        std::printf("%-6s %10.5f %10.5f %10.5f %10.5f %12.2e %12.2e\n", vehicle::kCornerNames[i],
-                    c.strut_length_static, c.roll_lever, c.pitch_lever, c.motion_ratio.c0,
-                    result.residuals[i].motion_ratio_rms, result.residuals[i].constraint_rms);
-      }
+      pipeline::FitModelRequest request;
+      request.vehicle_path = vehicle_path;
+      request.model_path = model_path;
+      request.samples_path = samples_path;
+      request.options = options;
+      std::cout << pipeline::fit_model_files(request);
       return 0;
     }
     if (*ol) {
@@ -165,18 +108,7 @@ int main(int argc, char** argv) {
                   table.runs.size(), wall, ol_options.output_dir.c_str());
       return 0;
     }
-  } catch (const io::ConfigError& e) {
-    std::cerr << "fitmodel: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "fitmodel: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const io::Hdf5Error& e) {
-    std::cerr << "fitmodel: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "fitmodel: " << e.what() << "\n";
-    return kExitFailed;
-  }
-  return 0;
+    return 0;
+  };
+  return apps::run_main("fitmodel", command);
 }

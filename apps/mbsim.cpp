@@ -7,39 +7,29 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cctype>
-#include <charconv>
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
-#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "cli_common.h"
 
 #include "io/config_loader.h"
-#include "io/hdf5_file.h"
-#include "io/reference_file.h"
 #include "io/text_file.h"
-#include "io/vehicle_writer.h"
 #include "multibody/static_equilibrium.h"
 #include "multibody/suspension_kinematics.h"
 #include "pipeline/generate.h"
+#include "pipeline/mbsim_perturb.h"
 #include "pipeline/mbsim_reports.h"
-#include "vehicle/perturbation.h"
 
 namespace {
 
 using namespace ridesense;
 
-using apps::kExitBadInput;
 using apps::kExitRunFailed;
 
 int corner_index(const std::string& name) {
@@ -53,143 +43,6 @@ std::string number_text(double value) {
   char b[32];
   std::snprintf(b, sizeof b, "%g", value);
   return b;
-}
-
-int run_summary(const std::string& folder) {
-  std::vector<std::filesystem::path> files;
-  if (!std::filesystem::is_directory(folder))
-    throw std::invalid_argument(folder + ": not a folder");
-  for (const auto& e : std::filesystem::directory_iterator(folder))
-    if (e.path().extension() == ".h5") files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  std::printf("%-36s %8s %10s %12s %12s %12s %8s\n", "scenario", "samples", "losses",
-              "max|phi| [m]", "max dl [m]", "min dl [m]", "wall [s]");
-  int bad = 0;
-  for (const auto& p : files) {
-    try {
-      const io::ReferenceFile f = io::read_reference_file(p.string());
-      double residual = 0, dl_max = -1e9, dl_min = 1e9;
-      for (double v : f.constraint_residual.data) residual = std::max(residual, v);
-      for (double v : f.strut_length.data) {
-        dl_max = std::max(dl_max, v);
-        dl_min = std::min(dl_min, v);
-      }
-      std::printf("%-36s %8zu %10lld %12.2e %12.4f %12.4f %8.3f\n", f.scenario_id.c_str(),
-                  f.truth_time.rows, static_cast<long long>(f.contact_losses), residual, dl_max,
-                  dl_min, f.wall_time);
-    } catch (const std::exception& e) {
-      ++bad;
-      std::printf("%-36s unreadable: %s\n", p.filename().string().c_str(), e.what());
-    }
-  }
-  std::printf("%zu file(s), %d unreadable or incomplete\n", files.size(), bad);
-  return bad == 0 ? 0 : kExitRunFailed;
-}
-
-/// What `mbsim perturb` was asked for (flags checked by check_perturb_request).
-struct PerturbRequest {
-  std::string vehicle_path;
-  std::string seed_text;  ///< as given: CLI11 would wrap "-1" to 2^64 - 1
-  std::uint64_t seed = 0; ///< parsed by check_perturb_request
-  std::string out;      ///< one file: the vehicle perturbed with `seed` itself
-  std::string out_dir;  ///< or `sets` files <out_dir>/vehicle_p<k>.yaml, seeds derived from `seed`
-  int sets = 5;
-  bool sets_given = false;
-  vehicle::PerturbationRanges ranges;
-};
-
-/// One line per problem, std::invalid_argument (exit 2), before any work. Sets r.seed.
-void check_perturb_request(PerturbRequest& r) {
-  const char* first = r.seed_text.data();
-  const char* last = first + r.seed_text.size();
-  const auto [end, error] = std::from_chars(first, last, r.seed);
-  if (r.seed_text.empty() || !std::isdigit(static_cast<unsigned char>(r.seed_text[0])) ||
-      error != std::errc() || end != last) {
-    throw std::invalid_argument("perturb: --seed: expected an unsigned 64-bit decimal integer (got " +
-                                r.seed_text + ")");
-  }
-  if (r.out.empty() == r.out_dir.empty())
-    throw std::invalid_argument("perturb: give either --out FILE (one vehicle) or --out-dir DIR (--sets N vehicles)");
-  if (!r.out.empty() && r.sets_given)
-    throw std::invalid_argument("perturb: --sets needs --out-dir DIR, not --out FILE");
-  if (r.sets < 1) throw std::invalid_argument("perturb: --sets must be >= 1 (got " + std::to_string(r.sets) + ")");
-  if (const std::string why = r.ranges.validate(); !why.empty()) {
-    // The reason starts with the field name; the flag is the same name with dashes.
-    std::string flag = why.substr(0, why.find(' '));
-    std::replace(flag.begin(), flag.end(), '_', '-');
-    throw std::invalid_argument("perturb: --" + flag + why.substr(why.find(' ')));
-  }
-}
-
-/// The header comment of a perturbed file: source, its hash, the seed, the ranges. No output
-/// path and no time, so that the same request writes the same bytes anywhere.
-std::string perturb_header(const io::LoadedVehicle& source, std::uint64_t seed, int set_index, const PerturbRequest& r) {
-  const vehicle::PerturbationRanges& g = r.ranges;
-  const auto factor_range = [](double half_width) {
-    return "U(" + io::yaml_number(1.0 - half_width) + ", " + io::yaml_number(1.0 + half_width) + ")";
-  };
-  std::string seed_line = "seed: " + std::to_string(seed);
-  if (set_index > 0) {
-    // Not the number of sets: set k is the same vehicle whatever --sets is, and so is its file.
-    seed_line += " (set " + std::to_string(set_index) + " of master seed " +
-                 std::to_string(r.seed) + ": vehicle::perturbation_set_seed(" + std::to_string(r.seed) + ", " +
-                 std::to_string(set_index) + "))";
-  }
-  return "Perturbed vehicle for the parameter-perturbation sweep (paper section 5.2, Tables 12-13),\n"
-         "written by mbsim perturb (ridesense " + std::string(io::kToolVersion) + "); docs/configs.md, "
-         "\"Perturbed vehicles\".\n"
-         "source: " + source.path + " (stable_hash " + source.hash + ")\n" + seed_line + "\n" +
-         "mass_inertia_range: " + io::yaml_number(g.mass_inertia_range) + " (every mass and moment of inertia x " +
-         factor_range(g.mass_inertia_range) + "; wheel Ixx = Izz one factor)\n"
-         "stiffness_damping_range: " + io::yaml_number(g.stiffness_damping_range) +
-         " (spring and tyre stiffness and damping x " + factor_range(g.stiffness_damping_range) + ")\n"
-         "hardpoint_sigma: " + io::yaml_number(g.hardpoint_sigma) + " m (every left-corner hardpoint coordinate + N(0, " +
-         io::yaml_number(g.hardpoint_sigma) + " m), whole micrometres)\n"
-         "not perturbed: gravity, spring natural lengths, tyre unloaded radii; right corners mirror the left";
-}
-
-/// `mbsim perturb`: every vehicle is perturbed, written to text, read back (bit for bit the
-/// perturbed parameters) and checked to assemble before any file is written.
-int run_perturb(PerturbRequest& r) {
-  check_perturb_request(r);
-  const io::LoadedVehicle nominal = io::load_vehicle(r.vehicle_path);
-  struct Output {
-    std::string path;
-    std::uint64_t seed;
-    std::string text;
-    std::string hash;
-  };
-  std::vector<Output> outputs;
-  const int count = r.out.empty() ? r.sets : 1;
-  for (int k = 1; k <= count; ++k) {
-    const int set_index = r.out.empty() ? k : 0;
-    Output o;
-    o.path = r.out.empty() ? (std::filesystem::path(r.out_dir) / ("vehicle_p" + std::to_string(k) + ".yaml")).string()
-                           : r.out;
-    o.seed = r.out.empty() ? vehicle::perturbation_set_seed(r.seed, k) : r.seed;
-    const std::string what = r.out.empty() ? "set " + std::to_string(k) + " (seed " + std::to_string(o.seed) + ")"
-                                           : "seed " + std::to_string(o.seed);
-    vehicle::VehicleParameters perturbed = vehicle::perturb_vehicle(nominal.parameters, r.ranges, o.seed);
-    perturbed.name = nominal.parameters.name + "_perturbed_" + std::to_string(o.seed);
-    o.text = io::vehicle_yaml(perturbed, perturb_header(nominal, o.seed, set_index, r));
-    try {
-      const io::LoadedVehicle back = io::load_vehicle_from_string(o.text, o.path);
-      if (const std::string diff = io::first_vehicle_difference(perturbed, back.parameters); !diff.empty())
-        throw std::logic_error("the written text does not read back exactly: " + diff);
-      pipeline::check_vehicle_assembles(back);
-      o.hash = back.hash;
-    } catch (const std::exception& e) {
-      // Not a bad flag: this draw gives an unusable vehicle (exit 1); nothing is written.
-      throw std::runtime_error("perturb: " + what + ": the perturbed vehicle is unusable, no file written: " + e.what());
-    }
-    outputs.push_back(std::move(o));
-  }
-  for (const Output& o : outputs) {
-    io::write_file_atomically(o.path, o.text, "vehicle file");
-    std::printf("mbsim perturb: wrote %s (seed %llu, hash %s)\n", o.path.c_str(),
-                static_cast<unsigned long long>(o.seed), o.hash.c_str());
-  }
-  return 0;
 }
 
 }  // namespace
@@ -257,7 +110,7 @@ int main(int argc, char** argv) {
       "stiffness and damping x U(1-b, 1+b), every hardpoint coordinate + N(0, sigma^2), each "
       "independently (docs/configs.md, \"Perturbed vehicles\"). Each vehicle is checked to "
       "read back exactly and to assemble before any file is written.");
-  PerturbRequest perturb;
+  pipeline::PerturbRequest perturb;
   per->add_option("--vehicle", vehicle_path, "nominal vehicle config")->capture_default_str();
   per->add_option("--seed", perturb.seed_text, "seed (unsigned 64-bit); with --out-dir the master seed of the sets")->required()->type_name("UINT64");
   per->add_option("-o,--out", perturb.out, "write one perturbed vehicle (seed --seed) to this file");
@@ -268,7 +121,9 @@ int main(int argc, char** argv) {
   per->add_option("--hardpoint-sigma", perturb.ranges.hardpoint_sigma, "sigma [m] of the normal offset of every hardpoint coordinate")->capture_default_str();
 
   if (const int status = apps::parse_command_line(app, "mbsim", argc, argv); status >= 0) return status;
-  try {
+  // mbsim reads no HDF5 file outside `summary`, which reports each file itself: an Hdf5Error
+  // here is a failed write.
+  const auto command = [&]() -> int {
     if (*gen) {
       const io::LoadedVehicle vehicle = io::load_vehicle(vehicle_path);
       const io::LoadedSensors sensors = io::load_sensors(sensors_path);
@@ -313,21 +168,18 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
-    if (*sum) return run_summary(folder);
+    if (*sum) {
+      const pipeline::ReferenceFolderSummary summary = pipeline::summarise_reference_folder(folder);
+      std::cout << summary.text;
+      return summary.unreadable == 0 ? 0 : kExitRunFailed;
+    }
     if (*per) {
       perturb.vehicle_path = vehicle_path;
       perturb.sets_given = sets_option->count() > 0;
-      return run_perturb(perturb);
+      pipeline::write_perturbed_vehicles(pipeline::make_perturbed_vehicles(perturb), std::cout);
+      return 0;
     }
-  } catch (const io::ConfigError& e) {
-    std::cerr << "mbsim: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "mbsim: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "mbsim: " << e.what() << "\n";
-    return kExitRunFailed;
-  }
-  return 0;
+    return 0;
+  };
+  return apps::run_main("mbsim", command, apps::Hdf5Errors::kRunFailed);
 }

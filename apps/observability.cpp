@@ -21,7 +21,6 @@
 namespace {
 
 using namespace ridesense;
-constexpr int kExitFailed = apps::kExitRunFailed;
 
 /// "1e-6,1e-8,1e-10" -> numbers; throws std::invalid_argument naming the bad item.
 std::vector<double> parse_tolerances(const std::string& text) {
@@ -73,7 +72,7 @@ int main(int argc, char** argv) {
 
   if (const int status = apps::parse_command_line(app, "observability", argc, argv); status >= 0)
     return status;
-  try {
+  const auto command = [&]() -> int {
     options.stride = stride_ms * 1e-3;
     options.sensitivity = parse_tolerances(sensitivity);
     options.dataset_scale = scale == "dataset";
@@ -90,17 +89,6 @@ int main(int argc, char** argv) {
                 report.samples, report.sets.size(), report.tolerances.size(), report.wall_time,
                 options.jobs, options.output_dir.c_str());
     return 0;
-  } catch (const io::ConfigError& e) {
-    std::cerr << "observability: " << e.what() << "\n";
-    return apps::kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "observability: " << e.what() << "\n";
-    return apps::kExitBadInput;
-  } catch (const io::Hdf5Error& e) {
-    std::cerr << "observability: " << e.what() << "\n";
-    return apps::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "observability: " << e.what() << "\n";
-    return kExitFailed;
-  }
+  };
+  return apps::run_main("observability", command);
 }

@@ -13,8 +13,6 @@
 #include "io/hdf5_file.h"
 #include "io/reduced_model_file.h"
 #include "io/tuning_file.h"
-#include "pipeline/ekf_run.h"
-#include "pipeline/generate.h"
 #include "pipeline/tuneq.h"
 
 int main(int argc, char** argv) {
@@ -64,27 +62,18 @@ int main(int argc, char** argv) {
     std::cerr << "tuneq: " << bad_flag << "\n";
     return apps::kExitBadInput;
   }
-  try {
+  const auto command = [&]() -> int {
     const auto t0 = std::chrono::steady_clock::now();
     const io::ReducedModelFile model_file = io::read_reduced_model_file(model_path);
     const io::LoadedSensors sensors = io::load_sensors(sensors_path);
     const reduced::ReducedModel model(model_file.parameters);
-    std::vector<std::string> files = pipeline::expand_inputs({data});
-    std::vector<io::ReferenceFile> runs;
-    if (calibration.empty()) {
-      for (std::size_t k = offset; k < files.size(); k += every) runs.push_back(io::read_reference_file(files[k]));
-    } else {
-      for (const auto& id : calibration) {
-        const std::string path = pipeline::reference_path(data, id);
-        runs.push_back(io::read_reference_file(path));
-      }
-    }
-    if (runs.empty()) throw std::invalid_argument("--calibration-every/--calibration-offset select no run");
-    const double gravity = runs.front().gravity;  // of the vehicle config stored with the runs
-    for (const auto& r : runs)
-      if (r.gravity != gravity)
-        throw std::invalid_argument(r.path + ": simulated with g = " + std::to_string(r.gravity) +
-                                    " m/s^2, the other calibration runs with " + std::to_string(gravity));
+    pipeline::CalibrationSelection selection;
+    selection.data = data;
+    selection.ids = calibration;
+    selection.every = static_cast<std::size_t>(every);
+    selection.offset = static_cast<std::size_t>(offset);
+    const std::vector<io::ReferenceFile> runs = pipeline::read_calibration_runs(selection);
+    const double gravity = runs.front().gravity;  // read_calibration_runs checked that all agree
     estimation::TuningParameters tuning =
         pipeline::tune_estimators(model, runs, sensors.parameters, gravity, options, &std::cerr);
     tuning.vehicle_hash = model_file.provenance.vehicle_hash;
@@ -97,17 +86,6 @@ int main(int argc, char** argv) {
       std::printf("  %-15s sigma^2(zr_dot): eq. 64 %.4e -> tuned %.4e m^2/s^2\n", e.name.c_str(),
                   e.contact_rate_variance_eq64, e.contact_rate_variance);
     return 0;
-  } catch (const io::ConfigError& e) {
-    std::cerr << "tuneq: " << e.what() << "\n";
-    return apps::kExitBadInput;
-  } catch (const io::Hdf5Error& e) {
-    std::cerr << "tuneq: " << e.what() << "\n";
-    return apps::kExitBadInput;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "tuneq: " << e.what() << "\n";
-    return apps::kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "tuneq: " << e.what() << "\n";
-    return 1;
-  }
+  };
+  return apps::run_main("tuneq", command);
 }

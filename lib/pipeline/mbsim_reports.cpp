@@ -1,9 +1,13 @@
 #include "pipeline/mbsim_reports.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
+
+#include "io/reference_file.h"
 
 namespace ridesense::pipeline {
 namespace {
@@ -86,6 +90,38 @@ void write_kinematics_csv(std::ostream& out,
                   p.pitch_lever, p.wheel_centre_lateral_shift,
                   p.wheel_centre_longitudinal_shift, p.camber_change);
   }
+}
+
+ReferenceFolderSummary summarise_reference_folder(const std::string& folder) {
+  std::vector<std::filesystem::path> files;
+  if (!std::filesystem::is_directory(folder))
+    throw std::invalid_argument(folder + ": not a folder");
+  for (const auto& e : std::filesystem::directory_iterator(folder))
+    if (e.path().extension() == ".h5") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  ReferenceFolderSummary s;
+  s.files = files.size();
+  s.text = format("%-36s %8s %10s %12s %12s %12s %8s\n", "scenario", "samples", "losses",
+                  "max|phi| [m]", "max dl [m]", "min dl [m]", "wall [s]");
+  for (const auto& p : files) {
+    try {
+      const io::ReferenceFile f = io::read_reference_file(p.string());
+      double residual = 0, dl_max = -1e9, dl_min = 1e9;
+      for (double v : f.constraint_residual.data) residual = std::max(residual, v);
+      for (double v : f.strut_length.data) {
+        dl_max = std::max(dl_max, v);
+        dl_min = std::min(dl_min, v);
+      }
+      s.text += format("%-36s %8zu %10lld %12.2e %12.4f %12.4f %8.3f\n", f.scenario_id.c_str(),
+                       f.truth_time.rows, static_cast<long long>(f.contact_losses), residual, dl_max,
+                       dl_min, f.wall_time);
+    } catch (const std::exception& e) {
+      ++s.unreadable;
+      s.text += format("%-36s unreadable: %s\n", p.filename().string().c_str(), e.what());
+    }
+  }
+  s.text += format("%zu file(s), %d unreadable or incomplete\n", files.size(), s.unreadable);
+  return s;
 }
 
 }  // namespace ridesense::pipeline

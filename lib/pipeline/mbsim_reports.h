@@ -1,9 +1,11 @@
 // Human- and machine-readable reports of the 14-dof reference model (mbsim): the static
 // equilibrium table (SPEC section 3, "Start") and the chassis-fixed suspension kinematics that
-// fitmodel fits (paper section 3.1, eqs. 26-28; SPEC section 6). Formatting only: the numbers
-// come from multibody/static_equilibrium.h and multibody/suspension_kinematics.h.
+// fitmodel fits (paper section 3.1, eqs. 26-28; SPEC section 6), and the summary of a dataset
+// folder (mbsim summary). Formatting only: the numbers come from multibody/static_equilibrium.h,
+// multibody/suspension_kinematics.h and the reference files (io/reference_file.h).
 #pragma once
 
+#include <cstddef>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -43,5 +45,20 @@ inline constexpr const char* kKinematicsCsvHeader =
 /// caller checks the stream's state.
 void write_kinematics_csv(std::ostream& out,
                           const std::vector<multibody::CornerTravelPoint>& points);
+
+/// `mbsim summary`: one line per reference file (*.h5, in name order) of a dataset folder.
+struct ReferenceFolderSummary {
+  /// The table: a header line; per file its scenario id, truth samples, contact losses,
+  /// max |phi| (the constraint residual) [m], max and min strut length [m] and the wall time of
+  /// the run [s], or "<file name> unreadable: <reason>" for a file that cannot be read or is
+  /// incomplete; then "<files> file(s), <unreadable> unreadable or incomplete".
+  std::string text;
+  std::size_t files = 0;
+  int unreadable = 0;
+};
+
+/// Reads every reference file of `folder` (an unreadable one is a line of the summary, not an
+/// exception). Throws std::invalid_argument "<folder>: not a folder" if it is none.
+ReferenceFolderSummary summarise_reference_folder(const std::string& folder);
 
 }  // namespace ridesense::pipeline

@@ -8,7 +8,9 @@
 #include <thread>
 #include <utility>
 
+#include "pipeline/ekf_run.h"
 #include "pipeline/estimation.h"
+#include "pipeline/generate.h"
 
 namespace ridesense::pipeline {
 namespace {
@@ -89,6 +91,25 @@ MeanErrors mean_errors(const reduced::ReducedModel& model, const estimation::Tun
     m.loaded_radius /= n;
   }
   return m;
+}
+
+std::vector<io::ReferenceFile> read_calibration_runs(const CalibrationSelection& selection) {
+  // The folder is listed (and checked: a folder with reference files) even when ids name the runs.
+  const std::vector<std::string> files = expand_inputs({selection.data});
+  std::vector<io::ReferenceFile> runs;
+  if (selection.ids.empty()) {
+    for (std::size_t k = selection.offset; k < files.size(); k += selection.every)
+      runs.push_back(io::read_reference_file(files[k]));
+  } else {
+    for (const auto& id : selection.ids) runs.push_back(io::read_reference_file(reference_path(selection.data, id)));
+  }
+  if (runs.empty()) throw std::invalid_argument("--calibration-every/--calibration-offset select no run");
+  const double gravity = runs.front().gravity;  // of the vehicle config stored with the runs
+  for (const auto& r : runs)
+    if (r.gravity != gravity)
+      throw std::invalid_argument(r.path + ": simulated with g = " + std::to_string(r.gravity) +
+                                  " m/s^2, the other calibration runs with " + std::to_string(gravity));
+  return runs;
 }
 
 estimation::TuningParameters tune_estimators(const reduced::ReducedModel& model,

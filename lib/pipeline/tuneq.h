@@ -6,6 +6,7 @@
 //      (loaded-radius + contact-height) RMSE over the calibration runs, per estimator.
 #pragma once
 
+#include <cstddef>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -32,7 +33,24 @@ struct TuneOptions {
   std::string validate() const;
 };
 
-/// Tunes both estimators on the calibration files (reference files already read).
+/// Which reference runs tuneq calibrates on: `ids` (scenario ids, each the file
+/// pipeline::reference_path(data, id)) if not empty, else every `every`-th file (>= 1) of the
+/// sorted folder `data` from index `offset`.
+struct CalibrationSelection {
+  std::string data;
+  std::vector<std::string> ids;
+  std::size_t every = 4;
+  std::size_t offset = 0;
+};
+
+/// The selected runs, read and checked (io::Hdf5Error for a file that cannot be read). Throws
+/// std::invalid_argument if `data` is not a folder of reference files (expand_inputs), if no
+/// run is selected ("--calibration-every/--calibration-offset select
+/// no run") or if a run was simulated with another gravity than the first one.
+std::vector<io::ReferenceFile> read_calibration_runs(const CalibrationSelection& selection);
+
+/// Tunes both estimators on the calibration files (reference files already read); `gravity`
+/// [m/s^2] is the one the runs were simulated with (ReferenceFile::gravity).
 estimation::TuningParameters tune_estimators(const reduced::ReducedModel& model,
                                              const std::vector<io::ReferenceFile>& calibration,
                                              const vehicle::SensorParameters& sensors,

@@ -125,6 +125,16 @@ std::string ObservabilityOptions::validate() const {
     return problem("--tolerance", "must be a number in (0, 1)", tolerance);
   for (double t : sensitivity)
     if (!(t > 0.0 && t < 1.0)) return problem("--sensitivity", "every tolerance must be in (0, 1)", t);
+  // The report keys its ranks by the printed tolerance: two that differ only beyond its digits
+  // would be one key given twice.
+  std::vector<double> all = sensitivity;
+  all.push_back(tolerance);
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  for (std::size_t k = 1; k < all.size(); ++k)
+    if (tol_text(all[k - 1]) == tol_text(all[k]))
+      return "--sensitivity: two tolerances print as the same " + tol_text(all[k]) +
+             " (6 significant digits; with --tolerance): give tolerances that differ in them";
   if (!(gravity > 0.0) || !std::isfinite(gravity)) return problem("--gravity", positive, gravity);
   if (!(time_step > 0.0) || !std::isfinite(time_step)) return problem("time step", positive, time_step);
   if (jobs < 1) return problem("--jobs", "must be >= 1", jobs);

@@ -274,6 +274,14 @@ TEST_F(ObservabilityReportTest, BadOptionsAndFoldersAreRejectedBeforeAnyWork) {
   options.tolerance = 1e-7;
   options.sensitivity = {1e-6, 2.0};
   EXPECT_EQ(options.validate(), "--sensitivity: every tolerance must be in (0, 1) (got 2)");
+  // Equal values are one tolerance; values that print alike would be one key of ranks.json twice.
+  options.sensitivity = {1e-6, 1e-6, 1e-8};
+  EXPECT_EQ(options.validate(), "");
+  options.sensitivity = {1e-6, 1.0000001e-6};
+  EXPECT_EQ(options.validate(), "--sensitivity: two tolerances print as the same 1e-06 (6 significant digits; "
+                                "with --tolerance): give tolerances that differ in them");
+  options.sensitivity = {1.0000001e-7};  // against --tolerance 1e-7
+  EXPECT_NE(options.validate(), "");
   options.sensitivity = {1e-6};
   options.gravity = -9.81;
   EXPECT_EQ(options.validate(), "--gravity: must be a finite number > 0 (got -9.81)");

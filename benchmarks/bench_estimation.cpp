@@ -64,7 +64,7 @@ void BM_EkfStep(benchmark::State& state) {
   const auto s = settings_for(static_cast<int>(state.range(0)));
   estimation::Ekf ekf(reduced_model(), s);
   estimation::MeasVec h;
-  estimation::measure(reduced_model(), s.measurements, 9.81, s.initial_state, &h, nullptr);
+  estimation::measure(reduced_model(), s.measurements, kStandardGravity, s.initial_state, &h, nullptr);
   long n = 0;
   for (auto _ : state) {
     ekf.predict();
@@ -90,7 +90,7 @@ const ReferenceInputs& reference_inputs(int estimator) {
     s.side = vehicle::ObstacleSide::kLeft;
     return multibody::simulate_scenario(multibody_model(), s, {});
   }();
-  static const auto sensors = multibody::simulate_sensors(run.samples, 1e-3, {}, 9.81, 7);
+  static const auto sensors = multibody::simulate_sensors(run.samples, 1e-3, {}, kStandardGravity, 7);
   static std::map<int, ReferenceInputs> cache;
   auto it = cache.find(estimator);
   if (it != cache.end()) return it->second;
@@ -100,7 +100,7 @@ const ReferenceInputs& reference_inputs(int estimator) {
   in.measurements.assign(sensors.time.size(), estimation::MeasVec(s.measurements.size()));
   for (std::size_t k = 0; k < in.measurements.size(); ++k) {
     auto& y = in.measurements[k];
-    estimation::measure(reduced_model(), s.measurements, 9.81, s.initial_state, &y, nullptr);
+    estimation::measure(reduced_model(), s.measurements, kStandardGravity, s.initial_state, &y, nullptr);
     y[0] = sensors.accelerometer(k, 1);
     y[1] = sensors.accelerometer(k, 2);
     y[2] = sensors.gyroscope(k, 0);
@@ -197,7 +197,7 @@ void BM_EkfPieceMeasure(benchmark::State& state) {
   estimation::MeasVec h;
   estimation::MeasJac hj;
   for (auto _ : state) {
-    estimation::measure(reduced_model(), s.settings.measurements, 9.81, s.x, &h, &hj);
+    estimation::measure(reduced_model(), s.settings.measurements, kStandardGravity, s.x, &h, &hj);
     benchmark::DoNotOptimize(hj.data());
   }
 }
@@ -207,7 +207,7 @@ void BM_EkfPieceKalmanUpdate(benchmark::State& state) {
   const auto& s = snapshot(static_cast<int>(state.range(0)));
   estimation::MeasVec h;
   estimation::MeasJac hj;
-  estimation::measure(reduced_model(), s.settings.measurements, 9.81, s.x, &h, &hj);
+  estimation::measure(reduced_model(), s.settings.measurements, kStandardGravity, s.x, &h, &hj);
   for (auto _ : state) {
     reduced::StateVec x = s.x;
     estimation::StateMat p = s.p;

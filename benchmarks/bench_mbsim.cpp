@@ -50,7 +50,7 @@ void BM_ReferenceRun(benchmark::State& state) {
   for (auto _ : state) {
     const auto run = multibody::simulate_scenario(model, s, settings);
     if (!run.ok) state.SkipWithError(run.error.c_str());
-    const auto sensors = multibody::simulate_sensors(run.samples, settings.output_step, {}, 9.81, 1);
+    const auto sensors = multibody::simulate_sensors(run.samples, settings.output_step, {}, kStandardGravity, 1);
     benchmark::DoNotOptimize(sensors.time.data());
     simulated += run.time_reached;
   }

@@ -2,8 +2,10 @@ cmake_minimum_required(VERSION 3.18)
 project(ridesense VERSION 0.1.0 LANGUAGES C CXX)
 
 # ridesense: virtual sensing of vehicle ride (ISA Transactions 172 (2026) 83-104).
-# One CMake target per lib/ folder, lowest layer first (see docs/architecture.md):
-#   math -> vehicle -> multibody -> io -> pipeline -> apps
+# One CMake target per lib/ folder, lowest layer first: math; vehicle; multibody, reduced;
+# reduced_fit, estimation; evaluation, fileio; io; pipeline; then apps. Which layer may include
+# and link which is the layer table of docs/architecture.md, checked by the test layers_check
+# (tests/layers/check_layers.py).
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -48,7 +50,7 @@ endif()
 # The sanitized subset that CI runs (docs/testing.md, "Sanitizers"): the tests of these layers
 # get the ctest label `sanitize`, as do the fuzz corpus replays (fuzz/replay/), and the target
 # ridesense_sanitize_subset builds only them (scripts/test.sh --sanitize-subset).
-set(RIDESENSE_SANITIZE_SUBSET_LAYERS math reduced estimation io)
+set(RIDESENSE_SANITIZE_SUBSET_LAYERS math reduced reduced_fit estimation fileio io)
 
 # ridesense_add_test(<name> <source> LIBS <targets...> [LABELS <labels...>]): one gtest
 # executable per *_test.cpp.
@@ -88,7 +90,7 @@ function(ridesense_add_tests_in folder)
   endforeach()
 endfunction()
 
-foreach(layer math vehicle multibody reduced estimation evaluation io pipeline)
+foreach(layer math vehicle multibody reduced reduced_fit estimation evaluation fileio io pipeline)
   add_subdirectory(lib/${layer})
 endforeach()
 add_subdirectory(apps)

@@ -12,7 +12,7 @@
 
 #include "cli_common.h"
 #include "io/config_loader.h"
-#include "io/hdf5_file.h"
+#include "fileio/hdf5_file.h"
 #include "io/reduced_model_file.h"
 #include "io/tuning_file.h"
 #include "pipeline/ekf_run.h"

@@ -9,9 +9,9 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_common.h"
-#include "io/config_error.h"
-#include "io/hdf5_file.h"
-#include "io/text_file.h"
+#include "fileio/config_error.h"
+#include "fileio/hdf5_file.h"
+#include "fileio/text_file.h"
 #include "pipeline/evaluate.h"
 #include "pipeline/report.h"
 #include "pipeline/tables.h"

@@ -12,8 +12,8 @@
 
 #include "cli_common.h"
 
-#include "io/config_error.h"
-#include "io/hdf5_file.h"
+#include "fileio/config_error.h"
+#include "fileio/hdf5_file.h"
 #include "io/paper_tables.h"
 #include "io/reduced_model_file.h"
 #include "pipeline/observability_report.h"

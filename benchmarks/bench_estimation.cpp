@@ -14,7 +14,7 @@
 #include "io/config_loader.h"
 #include "multibody/sensors.h"
 #include "multibody/simulator.h"
-#include "reduced/fit.h"
+#include "reduced_fit/fit.h"
 
 namespace {
 

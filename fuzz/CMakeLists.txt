@@ -6,7 +6,7 @@
 # error type (io::ConfigError for the YAML files, io::Hdf5Error for the HDF5 files, one line
 # each) - never another exception, a crash, a leak, undefined behaviour or a hang.
 #
-# The libraries the loaders are made of (math ... io) are instrumented here too (coverage for
+# The libraries the loaders are made of (math ... fileio, io) are instrumented here too (coverage for
 # libFuzzer, AddressSanitizer, UndefinedBehaviorSanitizer): so everything that links them in
 # this build tree, tests and tools included, is a sanitizer build. Use a separate build folder.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang" OR NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
@@ -24,7 +24,7 @@ set(ridesense_fuzz_compile_options
   -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
 
 foreach(lib ridesense_math ridesense_vehicle ridesense_multibody ridesense_reduced
-            ridesense_estimation ridesense_evaluation ridesense_io)
+            ridesense_estimation ridesense_fileio ridesense_io)
   if(TARGET ${lib})
     target_compile_options(${lib} PRIVATE ${ridesense_fuzz_compile_options})
     target_link_options(${lib} INTERFACE -fsanitize=${RIDESENSE_FUZZ_SANITIZERS})

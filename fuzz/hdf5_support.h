@@ -7,7 +7,7 @@
 #include <string>
 
 #include "fuzz_support.h"
-#include "io/hdf5_file.h"
+#include "fileio/hdf5_file.h"
 
 namespace ridesense::fuzz {
 

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "io/config_loader.h"
-#include "io/hdf5_file.h"
+#include "fileio/hdf5_file.h"
 #include "io/reference_file.h"
 #include "math/random.h"
 #include "multibody/sensors.h"

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "fuzz_support.h"
-#include "io/config_error.h"
+#include "fileio/config_error.h"
 #include "io/paper_tables.h"
 
 using namespace ridesense;

@@ -16,7 +16,7 @@
 #include <system_error>
 #include <utility>
 
-#include "io/yaml_reader.h"
+#include "fileio/yaml_reader.h"
 #include "math/random.h"
 
 namespace ridesense::io {

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "io/config_error.h"
+#include "fileio/config_error.h"
 #include "vehicle/parameters.h"
 #include "vehicle/scenario.h"
 #include "vehicle/sensors.h"

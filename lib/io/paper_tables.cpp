@@ -6,9 +6,9 @@
 #include <set>
 #include <utility>
 
-#include "io/config_error.h"
+#include "fileio/config_error.h"
 #include "io/config_loader.h"
-#include "io/yaml_reader.h"
+#include "fileio/yaml_reader.h"
 
 namespace ridesense::io {
 

@@ -14,8 +14,8 @@
 #include <utility>
 #include <vector>
 
-#include "io/text_file.h"
-#include "io/yaml_reader.h"
+#include "fileio/text_file.h"
+#include "fileio/yaml_reader.h"
 
 namespace ridesense::io {
 

@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <string>
 
-#include "io/config_error.h"
+#include "fileio/config_error.h"
 #include "io/config_loader.h"
 #include "reduced/reduced_model.h"
 

@@ -23,7 +23,7 @@
 #include <string>
 
 #include "io/config_loader.h"
-#include "io/hdf5_file.h"
+#include "fileio/hdf5_file.h"
 #include "multibody/sensors.h"
 #include "multibody/simulator.h"
 

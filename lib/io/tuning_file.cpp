@@ -20,8 +20,8 @@
 
 #include "estimation/measurement.h"
 #include "io/config_loader.h"
-#include "io/text_file.h"
-#include "io/yaml_reader.h"
+#include "fileio/text_file.h"
+#include "fileio/yaml_reader.h"
 #include "reduced/ride_state.h"
 
 namespace ridesense::io {

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "estimation/tuning.h"
-#include "io/config_error.h"
+#include "fileio/config_error.h"
 
 namespace ridesense::io {
 

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "io/text_file.h"
+#include "fileio/text_file.h"
 
 namespace ridesense::io {
 

@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "io/hdf5_file.h"
+#include "fileio/hdf5_file.h"
 #include "pipeline/estimation.h"
 
 namespace ridesense::pipeline {

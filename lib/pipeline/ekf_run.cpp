@@ -12,10 +12,10 @@
 #include <thread>
 
 #include "evaluation/metrics.h"
-#include "io/hdf5_file.h"
+#include "fileio/hdf5_file.h"
 #include "io/paper_tables.h"
 #include "io/reference_file.h"
-#include "io/text_file.h"
+#include "fileio/text_file.h"
 #include "pipeline/output_error.h"
 #include "pipeline/tables.h"
 

@@ -1,6 +1,6 @@
 // The estimator over reference files: measurement vectors from the sensor tables, the truth
 // state of eq. 53 from the reference truth, EKF settings from a tuning, per-run RMSE (paper
-// section 5), estimate files (SPEC section 5).
+// section 5); the estimate files themselves are io/estimate_file.h.
 #pragma once
 
 #include <array>
@@ -10,19 +10,23 @@
 
 #include "estimation/filter_run.h"
 #include "estimation/tuning.h"
+#include "io/estimate_file.h"
 #include "io/reference_file.h"
 #include "reduced/reduced_model.h"
 
 namespace ridesense::pipeline {
 
+// The estimate file is a format of lib/io (io/estimate_file.h); its names stay usable here.
+using io::EstimateFile;
+using io::EstimateProvenance;
+using io::kEstimateFormat;
+using io::kEstimateFormatVersion;
+using io::MeasurementNoiseScale;
+using io::read_estimate_file;
+using io::write_estimate_file;
+
 /// The 30-entry truth state of eq. 53 at every 1 kHz reference sample.
 estimation::TruthRun truth_states(const io::ReferenceFile& ref);
-
-/// Multipliers of the sensor noise relative to the reference file's (1 = as recorded).
-struct MeasurementNoiseScale {
-  double imu = 1.0;         ///< accelerometer and gyroscope
-  double deflection = 1.0;  ///< deflection sensors
-};
 
 /// y at every sensor sample (250 Hz) for the rows of `set`: sensors from the file, the measured
 /// signals regenerated as clean + scale (measured - clean); dummies: z_CG static, h^c = 0, zr = 0.
@@ -65,40 +69,5 @@ struct TuningOverrides {
 /// by row name). Throws std::invalid_argument if validate() fails.
 estimation::TuningParameters apply_tuning_overrides(estimation::TuningParameters tuning,
                                                     const TuningOverrides& overrides);
-
-/// Where an estimate came from: recorded in its file, checked by `evaluate`.
-struct EstimateProvenance {
-  std::string scenario_id;            ///< the reference run's id
-  std::string estimator;              ///< "imu" or "imu+deflection"
-  std::string reference_file;         ///< path of the reference file as given to ekf-run
-  std::string reference_fingerprint;  ///< its fingerprint (io::reference_fingerprint)
-  std::string model_hash, tuning_hash;
-  std::string tuning_overrides;       ///< TuningOverrides::describe(), "" for none
-  MeasurementNoiseScale noise;
-};
-
-/// Format name and version of estimate files (SPEC section 5).
-inline constexpr const char* kEstimateFormat = "ridesense-estimate";
-inline constexpr int kEstimateFormatVersion = 2;
-
-/// Writes an estimate file (temp + rename, status last): /estimate/{time,state,variance},
-/// /innovation/{time,innovation,variance,nis}, root attributes from `provenance`. With
-/// `states_only` only /estimate/{time,state} (half the size; for sweeps, where only the errors
-/// are evaluated); root attribute "contents" says which ("full" or "states").
-void write_estimate_file(const std::string& path, const estimation::FilterOutput& out,
-                         const estimation::MeasurementSet& set, const EstimateProvenance& provenance,
-                         bool states_only = false);
-
-/// An estimate file read back: the provenance and the estimated states (eq. 53) at 1 kHz.
-struct EstimateFile {
-  std::string path;
-  EstimateProvenance provenance;
-  std::vector<double> time;                 ///< [s]
-  std::vector<reduced::StateVec> state;     ///< x_hat at each time
-};
-
-/// Reads and checks an estimate file (format, version, status complete, 30 state columns in the
-/// order of reduced::state_names(), time rows equal to state rows). Throws io::Hdf5Error.
-EstimateFile read_estimate_file(const std::string& path);
 
 }  // namespace ridesense::pipeline

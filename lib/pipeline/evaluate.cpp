@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
-#include "io/hdf5_file.h"
+#include "fileio/hdf5_file.h"
+#include "io/openloop_file.h"
 #include "io/reference_file.h"
 #include "pipeline/generate.h"
 
@@ -225,24 +227,16 @@ std::vector<EvaluatedRun> evaluate_openloop(const std::vector<std::string>& file
                                             const EvaluateOptions& /*options: no check applies yet*/) {
   std::vector<EvaluatedRun> runs;
   for (const auto& path : files) {
-    const io::Hdf5Reader r(path);
-    r.require_format("ridesense-openloop", 1);
-    const std::string id = r.string_attribute("/", "scenario_id");
-    const io::Table time = r.read_table("/openloop/time", 1, 0);
-    const io::Table z = r.read_table("/openloop/z", 7, time.rows);
-    const io::Table dl = r.read_table("/openloop/strut_length", 4, time.rows);
-    const io::Table rl = r.read_table("/openloop/loaded_radius", 4, time.rows);
+    io::OpenLoopFile f = io::read_openloop_file(path);
     RideSignals s;
-    s.time = time.column(0);
-    s.z_cg = z.column(0);
-    s.roll = z.column(1);
-    s.pitch = z.column(2);
-    for (int i = 0; i < 4; ++i) {
-      s.deflection[i] = dl.column(i);
-      s.loaded_radius[i] = rl.column(i);
-    }
+    s.time = std::move(f.time);
+    s.z_cg = std::move(f.z_cg);
+    s.roll = std::move(f.roll);
+    s.pitch = std::move(f.pitch);
+    s.deflection = std::move(f.strut_length);
+    s.loaded_radius = std::move(f.loaded_radius);
     s.has_contact_height = false;
-    runs.push_back(evaluate_one(path, id, "openloop", s, references));
+    runs.push_back(evaluate_one(path, f.scenario_id, "openloop", s, references));
   }
   return runs;
 }

@@ -123,7 +123,7 @@ EvaluatedRun evaluate_run(const std::string& path, const std::string& id, const 
 std::vector<EvaluatedRun> evaluate_estimates(const std::vector<std::string>& estimate_files,
                                              ReferenceSet& references, const EvaluateOptions& options);
 
-/// Evaluates open-loop trajectory files (fitmodel openloop, format ridesense-openloop 1) for
+/// Evaluates open-loop trajectory files (fitmodel openloop, io/openloop_file.h) for
 /// Table 6: z_CG, roll, pitch, deflection, loaded radius.
 std::vector<EvaluatedRun> evaluate_openloop(const std::vector<std::string>& openloop_files,
                                             ReferenceSet& references, const EvaluateOptions& options);

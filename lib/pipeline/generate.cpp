@@ -11,7 +11,7 @@
 #include <thread>
 
 #include "io/reference_file.h"
-#include "io/text_file.h"
+#include "fileio/text_file.h"
 #include "pipeline/output_error.h"
 #include "math/random.h"
 #include <Eigen/SVD>

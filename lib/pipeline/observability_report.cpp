@@ -13,7 +13,7 @@
 
 #include "io/reference_file.h"
 #include "evaluation/table.h"
-#include "io/text_file.h"
+#include "fileio/text_file.h"
 #include "pipeline/estimation.h"
 #include "pipeline/tables.h"
 

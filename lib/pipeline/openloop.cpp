@@ -11,10 +11,10 @@
 #include <stdexcept>
 #include <thread>
 
-#include "io/hdf5_file.h"
+#include "io/openloop_file.h"
 #include "io/paper_tables.h"
 #include "io/reference_file.h"
-#include "io/text_file.h"
+#include "fileio/text_file.h"
 #include "pipeline/output_error.h"
 #include "pipeline/tables.h"
 #include "reduced/open_loop.h"
@@ -25,31 +25,6 @@ namespace {
 namespace fs = std::filesystem;
 using reduced::StateIndex;
 
-
-void write_trajectory(const std::string& path, const std::string& id,
-                      const reduced::OpenLoopTrajectory& traj) {
-  io::Hdf5Writer w(path);
-  w.set_format("ridesense-openloop", 1);
-  w.set_attribute("/", "scenario_id", id);
-  const std::size_t n = traj.time.size();
-  std::vector<double> time(traj.time), z(n * 7), dl(n * 4), rl(n * 4);
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto& x = traj.state[k];
-    for (int j = 0; j < 7; ++j) z[k * 7 + j] = x[StateIndex::kZ + j];
-    for (int i = 0; i < 4; ++i) {
-      dl[k * 4 + i] = x[StateIndex::kDl + i];
-      rl[k * 4 + i] = x[StateIndex::kZ + StateIndex::kWheel + i] - x[StateIndex::kZr + i];
-    }
-  }
-  w.write_table("/openloop/time", n, 1, time.data(), {"t"}, {"s"});
-  w.write_table("/openloop/z", n, 7, z.data(), {"z_CG", "phi", "theta", "z_FL", "z_FR", "z_RL", "z_RR"},
-                {"m", "rad", "rad", "m", "m", "m", "m"});
-  w.write_table("/openloop/strut_length", n, 4, dl.data(), {"dl_FL", "dl_FR", "dl_RL", "dl_RR"},
-                {"m", "m", "m", "m"});
-  w.write_table("/openloop/loaded_radius", n, 4, rl.data(), {"rl_FL", "rl_FR", "rl_RL", "rl_RR"},
-                {"m", "m", "m", "m"});
-  w.commit();
-}
 
 EvaluatedRun validate_one(const reduced::ReducedModel& model, const std::string& path,
                           const OpenLoopOptions& options) {
@@ -70,7 +45,7 @@ EvaluatedRun validate_one(const reduced::ReducedModel& model, const std::string&
                                   ref.scenario, reference_signals(ref));
   if (options.write_trajectories)
     write_output([&] {
-      write_trajectory(out_path, ref.scenario_id, traj);
+      io::write_openloop_file(out_path, ref.scenario_id, traj);
     });
   return run;
 }

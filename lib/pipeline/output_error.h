@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "io/hdf5_file.h"
+#include "fileio/hdf5_file.h"
 
 namespace ridesense::pipeline {
 

@@ -16,7 +16,7 @@
 #include <string_view>
 
 #include "io/paper_tables.h"
-#include "io/text_file.h"
+#include "fileio/text_file.h"
 #include "pipeline/consistency.h"
 #include "pipeline/evaluate.h"
 #include "pipeline/tables.h"

@@ -7,7 +7,7 @@
 
 #include "io/config_loader.h"
 #include "multibody/vehicle_model.h"
-#include "reduced/fit.h"
+#include "reduced_fit/fit.h"
 #include "reduced/reduced_model.h"
 
 namespace ridesense::estimation::test_support {

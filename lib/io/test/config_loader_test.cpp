@@ -13,7 +13,7 @@
 #include <sstream>
 #include <string>
 
-#include "io/yaml_reader.h"
+#include "fileio/yaml_reader.h"
 
 namespace ridesense::io {
 namespace {

@@ -21,13 +21,13 @@
 #include <string>
 #include <thread>
 
-#include "io/config_error.h"
+#include "fileio/config_error.h"
 #include "io/config_loader.h"
-#include "io/hdf5_file.h"
+#include "fileio/hdf5_file.h"
 #include "io/paper_tables.h"
 #include "io/reduced_model_file.h"
 #include "io/tuning_file.h"
-#include "io/yaml_reader.h"
+#include "fileio/yaml_reader.h"
 
 namespace ridesense::io {
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "io/config_error.h"
+#include "fileio/config_error.h"
 
 namespace ridesense::io {
 namespace {

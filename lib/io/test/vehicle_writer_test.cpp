@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "io/config_loader.h"
-#include "io/text_file.h"
+#include "fileio/text_file.h"
 #include "vehicle/perturbation.h"
 
 namespace ridesense::io {

@@ -8,7 +8,7 @@
 
 #include "estimation/filter_run.h"
 #include "estimation/measurement.h"
-#include "io/hdf5_file.h"
+#include "fileio/hdf5_file.h"
 #include "pipeline/estimation.h"
 
 namespace ridesense::pipeline {

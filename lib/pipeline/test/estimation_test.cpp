@@ -7,11 +7,11 @@
 #include <gtest/gtest.h>
 
 #include "io/config_loader.h"
-#include "io/hdf5_file.h"
+#include "fileio/hdf5_file.h"
 #include "io/tuning_file.h"
 #include "pipeline/generate.h"
 #include "pipeline/tuneq.h"
-#include "reduced/fit.h"
+#include "reduced_fit/fit.h"
 
 namespace ridesense::pipeline {
 namespace {

@@ -10,12 +10,12 @@
 #include "estimation/measurement.h"
 #include "io/config_loader.h"
 #include "io/paper_tables.h"
-#include "io/text_file.h"
+#include "fileio/text_file.h"
 #include "pipeline/ekf_run.h"
 #include "pipeline/generate.h"
 #include "pipeline/report.h"
 #include "pipeline/tuneq.h"
-#include "reduced/fit.h"
+#include "reduced_fit/fit.h"
 
 namespace ridesense::pipeline {
 namespace {

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "io/hdf5_file.h"
+#include "fileio/hdf5_file.h"
 #include "io/reference_file.h"
 
 namespace ridesense::pipeline {

@@ -14,7 +14,7 @@
 #include "io/paper_tables.h"
 #include "multibody/vehicle_model.h"
 #include "pipeline/generate.h"
-#include "reduced/fit.h"
+#include "reduced_fit/fit.h"
 
 namespace ridesense::pipeline {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "io/config_loader.h"
 #include "multibody/simulator.h"
-#include "reduced/fit.h"
+#include "reduced_fit/fit.h"
 #include "reduced/open_loop.h"
 
 namespace ridesense::reduced {

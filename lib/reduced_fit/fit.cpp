@@ -1,4 +1,4 @@
-#include "reduced/fit.h"
+#include "reduced_fit/fit.h"
 
 #include <cmath>
 #include <cstdio>

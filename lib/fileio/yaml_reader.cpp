@@ -1,4 +1,4 @@
-#include "io/yaml_reader.h"
+#include "fileio/yaml_reader.h"
 
 #include <yaml-cpp/eventhandler.h>
 

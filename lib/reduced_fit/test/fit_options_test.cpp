@@ -8,7 +8,7 @@
 
 #include "io/config_loader.h"
 #include "multibody/vehicle_model.h"
-#include "reduced/fit.h"
+#include "reduced_fit/fit.h"
 
 namespace ridesense::reduced {
 namespace {

@@ -1,4 +1,4 @@
-#include "io/hdf5_file.h"
+#include "fileio/hdf5_file.h"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>

@@ -23,7 +23,7 @@
 #include <thread>
 #include <vector>
 
-#include "io/hdf5_file.h"
+#include "fileio/hdf5_file.h"
 
 extern char** environ;
 

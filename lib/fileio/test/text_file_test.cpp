@@ -1,5 +1,5 @@
 // io::write_file_atomically: the text writer every tool's YAML/CSV/Markdown output goes through.
-#include "io/text_file.h"
+#include "fileio/text_file.h"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>

@@ -1,4 +1,4 @@
-#include "io/config_error.h"
+#include "fileio/config_error.h"
 
 #include <cstdio>
 #include <utility>

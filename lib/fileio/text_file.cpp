@@ -1,4 +1,4 @@
-#include "io/text_file.h"
+#include "fileio/text_file.h"
 
 #include <fcntl.h>
 #include <unistd.h>

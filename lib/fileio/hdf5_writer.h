@@ -1,0 +1,131 @@
+// Hdf5Writer: one HDF5 file written crash-safely, into a temporary file beside the final path
+// that commit() completes (status last), syncs and renames over it; and the cleanup of the
+// temporary files of killed writers. Guarantees, file layout and thread safety:
+// fileio/hdf5_file.h and docs/hdf5.md.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "fileio/hdf5_types.h"
+
+namespace ridesense::io {
+
+/// How Hdf5Writer stores tables. Defaults measured in docs/hdf5.md.
+struct Hdf5WriteOptions {
+  /// zlib deflate level of table datasets, 0 = no compression, 1..9. Applied only where the
+  /// library has the deflate filter (Debian's has). Off by default: on simulation signals level 1
+  /// saves only 15-25 % of the size and makes writing about 20x slower (docs/hdf5.md).
+  int deflate_level = 0;
+  /// Byte-shuffle filter before deflate (only with deflate_level > 0; saves another 10 %).
+  bool shuffle = true;
+  /// Fletcher-32 checksum of every chunk of a table: a damaged chunk makes reading fail instead of
+  /// returning wrong numbers (h5py and all HDF5 tools verify it transparently).
+  bool checksum = true;
+  /// Target size of one chunk of a table [bytes]; a chunk holds whole rows.
+  std::size_t chunk_bytes = 256 * 1024;
+  /// fsync the file (and its folder after the rename) in commit(), so that a committed file
+  /// survives a power loss, not only a crash of the process.
+  bool sync_to_disk = true;
+
+  /// Throws std::invalid_argument naming the bad option.
+  void validate() const;
+};
+
+/// Writes one HDF5 file crash-safely (see the file comment). Typical use:
+///   Hdf5Writer out("data/reference/bump_v5.0_h0.05_l1.00_both.h5");
+///   out.set_format("ridesense-reference", 1);
+///   out.write_table("/truth/z", table);
+///   out.commit();   // only now does the final file appear (or get replaced)
+class Hdf5Writer {
+ public:
+  /// Creates any missing parent folders, removes stale temporary files of final_path (see
+  /// remove_stale_temp_files()) and creates this writer's own temporary file
+  /// "<stem>.<pid>.<n><ext>.tmp" beside final_path (never touching final_path). Throws
+  /// Hdf5Error if the folder cannot be created or written, if final_path is a folder, or if
+  /// another Hdf5Writer of this process is already writing final_path.
+  explicit Hdf5Writer(std::string final_path, Hdf5WriteOptions options = {});
+  /// Not committed: closes and deletes the temporary file (never throws).
+  ~Hdf5Writer();
+  Hdf5Writer(Hdf5Writer&& other) noexcept;
+  Hdf5Writer& operator=(Hdf5Writer&& other) noexcept;  ///< abandons this writer's own file first
+  Hdf5Writer(const Hdf5Writer&) = delete;
+  Hdf5Writer& operator=(const Hdf5Writer&) = delete;
+
+  /// Root attributes format (string) and format_version (int64), checked by
+  /// Hdf5Reader::require_format. Required before commit().
+  void set_format(const std::string& format, std::int64_t version);
+
+  /// Attribute `name` on the existing object (group or dataset) at object_path, replacing an
+  /// attribute of the same name. Strings: scalar variable-length UTF-8 (no '\0' inside).
+  /// Root attribute "status" is reserved for commit().
+  void set_attribute(const std::string& object_path, const std::string& name,
+                     const std::string& value);
+  void set_attribute(const std::string& object_path, const std::string& name, const char* value);
+  void set_attribute(const std::string& object_path, const std::string& name, double value);
+  void set_attribute(const std::string& object_path, const std::string& name, std::int64_t value);
+  void set_attribute(const std::string& object_path, const std::string& name, std::uint64_t value);
+  /// 1-D array of variable-length UTF-8 strings (may be empty).
+  void set_attribute(const std::string& object_path, const std::string& name,
+                     const std::vector<std::string>& values);
+  /// Any other integer type (int, unsigned, std::size_t, long long, ...) goes to the int64 or
+  /// uint64 overload by signedness, so that set_attribute(p, n, 1) is not ambiguous.
+  template <typename Integer, typename = std::enable_if_t<std::is_integral_v<Integer>>>
+  void set_attribute(const std::string& object_path, const std::string& name, Integer value) {
+    static_assert(!std::is_same_v<Integer, bool>, "store a flag as a string or an integer");
+    if constexpr (std::is_signed_v<Integer>) {
+      set_attribute(object_path, name, static_cast<std::int64_t>(value));
+    } else {
+      set_attribute(object_path, name, static_cast<std::uint64_t>(value));
+    }
+  }
+
+  /// Group at `path`, with missing intermediate groups. An existing group is fine; an existing
+  /// dataset there is an error.
+  void create_group(const std::string& path);
+
+  /// Dataset `path` (new; intermediate groups created) of shape [rows, cols], float64, from
+  /// `row_major` (rows * cols values, row r at row_major + r * cols; may be null if that is 0).
+  /// Attributes: "columns" (string array, size cols, unique non-empty names), "units" (string
+  /// array, size cols) and, when all units are equal, "unit" (string). cols >= 1; rows may be 0.
+  /// Chunked (whole rows) with shuffle + deflate as set in the options.
+  void write_table(const std::string& path, std::size_t rows, std::size_t cols,
+                   const double* row_major, const std::vector<std::string>& columns,
+                   const std::vector<std::string>& units);
+  /// Same from a Table (its data size must be rows * cols).
+  void write_table(const std::string& path, const Table& table);
+
+  /// Scalar variable-length UTF-8 string dataset `path` (e.g. the YAML text of a config).
+  void write_text(const std::string& path, const std::string& text);
+
+  /// Checks that set_format() was called, writes root attribute status = "complete" last,
+  /// flushes, closes, syncs (options.sync_to_disk) and renames the temporary file over
+  /// final_path. Refuses (Hdf5Error, final_path untouched) if the temporary file was removed or
+  /// replaced by someone else meanwhile. After it (or after it threw) the writer accepts no more
+  /// calls.
+  void commit();
+
+  bool committed() const noexcept;
+  const std::string& final_path() const noexcept;
+  const std::string& temp_path() const noexcept;
+
+ private:
+  struct State;
+  State& open_state(const char* operation) const;
+  std::unique_ptr<State> state_;
+};
+
+/// Removes the temporary files of `final_path` that no live writer owns: names
+/// "<stem>.<pid>.<n><ext>.tmp" beside it whose process no longer exists (or is this process but
+/// has no live Hdf5Writer for it), and the older shared name "<final_path>.tmp"; a file that
+/// some process holds a lock on (HDF5 locks the files it writes) is kept. Hdf5Writer calls this
+/// before it writes final_path; call it for a file that is skipped (up to date) to tidy the
+/// leftovers of a killed run. Returns how many files were removed; never throws. Assumes the
+/// writers of a folder run on this machine, in this pid namespace (docs/hdf5.md).
+std::size_t remove_stale_temp_files(const std::string& final_path);
+
+}  // namespace ridesense::io

@@ -1,0 +1,104 @@
+// Writer and reader of the estimate file (io/estimate_file.h).
+#include "io/estimate_file.h"
+
+#include <stdexcept>
+
+#include "fileio/hdf5_file.h"
+
+namespace ridesense::io {
+
+using estimation::Component;
+
+void write_estimate_file(const std::string& path, const estimation::FilterOutput& out,
+                         const estimation::MeasurementSet& set, const EstimateProvenance& provenance,
+                         bool states_only) {
+  if (!out.ok) throw std::runtime_error(path + ": the filter stopped (" + out.error + "); not written as complete");
+  Hdf5Writer w(path);
+  w.set_format(kEstimateFormat, kEstimateFormatVersion);
+  w.set_attribute("/", "scenario_id", provenance.scenario_id);
+  w.set_attribute("/", "estimator", provenance.estimator);
+  w.set_attribute("/", "reference_file", provenance.reference_file);
+  w.set_attribute("/", "reference_fingerprint", provenance.reference_fingerprint);
+  w.set_attribute("/", "model_hash", provenance.model_hash);
+  w.set_attribute("/", "tuning_hash", provenance.tuning_hash);
+  w.set_attribute("/", "tuning_overrides", provenance.tuning_overrides);
+  w.set_attribute("/", "imu_noise_scale", provenance.noise.imu);
+  w.set_attribute("/", "deflection_noise_scale", provenance.noise.deflection);
+  w.set_attribute("/", "contents", states_only ? "states" : "full");
+  const std::size_t n = out.time.size();
+  std::vector<std::string> names, units;
+  for (int k = 0; k < reduced::kStateSize; ++k) {
+    names.push_back(reduced::state_names()[k]);
+    units.push_back(reduced::state_units()[k]);
+  }
+  if (out.state.size() != n || (!states_only && out.variance.size() != n))
+    throw std::invalid_argument(path + ": " + std::to_string(out.state.size()) + " states and " +
+                                std::to_string(out.variance.size()) + " variances for " +
+                                std::to_string(n) + " times");
+  std::vector<double> xs(n * reduced::kStateSize), ps(states_only ? 0 : n * reduced::kStateSize);
+  std::vector<std::string> var_units;
+  for (const auto& u : units) var_units.push_back("(" + u + ")^2");
+  for (std::size_t k = 0; k < n; ++k)
+    for (int j = 0; j < reduced::kStateSize; ++j) {
+      xs[k * reduced::kStateSize + j] = out.state[k][j];
+      if (!states_only) ps[k * reduced::kStateSize + j] = out.variance[k][j];
+    }
+  w.write_table("/estimate/time", n, 1, out.time.data(), {"t"}, {"s"});
+  w.write_table("/estimate/state", n, reduced::kStateSize, xs.data(), names, units);
+  if (states_only) {
+    w.commit();
+    return;
+  }
+  w.write_table("/estimate/variance", n, reduced::kStateSize, ps.data(), names, var_units);
+  const std::size_t m = out.update_time.size();
+  const int rows = set.size();
+  std::vector<std::string> meas_names, meas_units;
+  for (const auto& r : set.rows) {
+    meas_names.push_back(r.name());
+    const bool accel = r.component == Component::kAccelerometerLateral || r.component == Component::kAccelerometerVertical;
+    const bool gyro = r.component == Component::kGyroscopeRoll || r.component == Component::kGyroscopePitch;
+    meas_units.push_back(accel ? "m/s^2" : gyro ? "rad/s" : "m");
+  }
+  std::vector<double> nu(m * rows), sv(m * rows);
+  for (std::size_t k = 0; k < m; ++k)
+    for (int j = 0; j < rows; ++j) {
+      nu[k * rows + j] = out.innovation[k][j];
+      sv[k * rows + j] = out.innovation_variance[k][j];
+    }
+  std::vector<std::string> sv_units;
+  for (const auto& u : meas_units) sv_units.push_back("(" + u + ")^2");
+  w.write_table("/innovation/time", m, 1, out.update_time.data(), {"t"}, {"s"});
+  w.write_table("/innovation/innovation", m, rows, nu.data(), meas_names, meas_units);
+  w.write_table("/innovation/variance", m, rows, sv.data(), meas_names, sv_units);
+  w.write_table("/innovation/nis", m, 1, out.nis.data(), {"nis"}, {"-"});
+  if (out.nees.size() == m)  // with truth: the NEES of the 30 states after each update
+    w.write_table("/innovation/nees", m, 1, out.nees.data(), {"nees"}, {"-"});
+  w.commit();
+}
+
+EstimateFile read_estimate_file(const std::string& path) {
+  const Hdf5Reader r(path);
+  r.require_format(kEstimateFormat, kEstimateFormatVersion);
+  EstimateFile f;
+  f.path = path;
+  EstimateProvenance& p = f.provenance;
+  p.scenario_id = r.string_attribute("/", "scenario_id");
+  p.estimator = r.string_attribute("/", "estimator");
+  p.reference_file = r.string_attribute("/", "reference_file");
+  p.reference_fingerprint = r.string_attribute("/", "reference_fingerprint");
+  p.model_hash = r.string_attribute("/", "model_hash");
+  p.tuning_hash = r.string_attribute("/", "tuning_hash");
+  p.tuning_overrides = r.string_attribute("/", "tuning_overrides");
+  p.noise.imu = r.double_attribute("/", "imu_noise_scale");
+  p.noise.deflection = r.double_attribute("/", "deflection_noise_scale");
+  std::vector<std::string> names(reduced::state_names().begin(), reduced::state_names().end());
+  const Table time = r.read_table("/estimate/time", 1, 0, {"t"});
+  const Table state = r.read_table("/estimate/state", reduced::kStateSize, time.rows, names);
+  f.time = time.data;
+  f.state.resize(state.rows);
+  for (std::size_t k = 0; k < state.rows; ++k)
+    for (int j = 0; j < reduced::kStateSize; ++j) f.state[k][j] = state.data[k * reduced::kStateSize + j];
+  return f;
+}
+
+}  // namespace ridesense::io

@@ -11,8 +11,8 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_common.h"
-#include "io/config_loader.h"
 #include "fileio/hdf5_file.h"
+#include "io/config_loader.h"
 #include "io/reduced_model_file.h"
 #include "io/tuning_file.h"
 #include "pipeline/ekf_run.h"

@@ -12,11 +12,11 @@
 
 #include "cli_common.h"
 
-#include "io/config_loader.h"
 #include "fileio/hdf5_file.h"
+#include "fileio/text_file.h"
+#include "io/config_loader.h"
 #include "io/reduced_model_file.h"
 #include "io/reference_file.h"
-#include "fileio/text_file.h"
 #include "pipeline/generate.h"
 #include "pipeline/openloop.h"
 #include "reduced_fit/fit.h"

@@ -24,10 +24,10 @@
 
 #include "cli_common.h"
 
-#include "io/config_loader.h"
 #include "fileio/hdf5_file.h"
-#include "io/reference_file.h"
 #include "fileio/text_file.h"
+#include "io/config_loader.h"
+#include "io/reference_file.h"
 #include "io/vehicle_writer.h"
 #include "multibody/static_equilibrium.h"
 #include "multibody/suspension_kinematics.h"

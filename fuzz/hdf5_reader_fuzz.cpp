@@ -1,4 +1,4 @@
-// fuzz_hdf5_reader: io::Hdf5Reader (lib/io/hdf5_file.h) on any bytes, written to a scratch file
+// fuzz_hdf5_reader: io::Hdf5Reader (lib/fileio/hdf5_file.h) on any bytes, written to a scratch file
 // and opened; then every reader call on the objects and attributes the seeds have
 // (fuzz_make_seeds writes a small table file and a short reference file).
 // Contract: every call returns or throws io::Hdf5Error with a one-line message; HDF5 prints

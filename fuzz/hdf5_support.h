@@ -6,15 +6,15 @@
 #include <mutex>
 #include <string>
 
-#include "fuzz_support.h"
 #include "fileio/hdf5_file.h"
+#include "fuzz_support.h"
 
 namespace ridesense::fuzz {
 
 /// The number of open HDF5 objects of every kind that belongs to a file (files, groups,
 /// datasets, named datatypes, attributes; H5Fget_obj_count over all files), as text. Transient
 /// ids (dataspaces, datatypes, property lists) have no public count in HDF5 1.10; every such
-/// handle of lib/io is an RAII Handle, as are the file-object ones counted here.
+/// handle of lib/fileio is an RAII Handle, as are the file-object ones counted here.
 inline std::string hdf5_id_counts() {
   const std::lock_guard<std::mutex> lock(io::hdf5_mutex());
   (void)H5open();

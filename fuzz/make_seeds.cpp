@@ -8,8 +8,8 @@
 #include <exception>
 #include <string>
 
-#include "io/config_loader.h"
 #include "fileio/hdf5_file.h"
+#include "io/config_loader.h"
 #include "io/reference_file.h"
 #include "math/random.h"
 #include "multibody/sensors.h"

@@ -6,8 +6,8 @@
 #include <functional>
 #include <vector>
 
-#include "fuzz_support.h"
 #include "fileio/config_error.h"
+#include "fuzz_support.h"
 #include "io/paper_tables.h"
 
 using namespace ridesense;

@@ -41,3 +41,14 @@ foreach(name ${ridesense_cli_tests})
     SKIP_RETURN_CODE 77
     LABELS cli)
 endforeach()
+
+# The layer test (docs/architecture.md, "Layers"; docs/testing.md): the includes of lib/ and
+# apps/ and the link lines of lib/*/CMakeLists.txt against the layer table of
+# docs/architecture.md, and the checker itself on small trees with known faults. Python 3
+# standard library only.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME layers_check
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py ${PROJECT_SOURCE_DIR})
+add_test(NAME layers_check_self_test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py --self-test)
+set_tests_properties(layers_check layers_check_self_test PROPERTIES LABELS layers TIMEOUT 60)

@@ -7,8 +7,8 @@
 #include <utility>
 
 #include "fileio/config_error.h"
-#include "io/config_loader.h"
 #include "fileio/yaml_reader.h"
+#include "io/config_loader.h"
 
 namespace ridesense::io {
 

@@ -22,8 +22,8 @@
 #include <optional>
 #include <string>
 
-#include "io/config_loader.h"
 #include "fileio/hdf5_file.h"
+#include "io/config_loader.h"
 #include "multibody/sensors.h"
 #include "multibody/simulator.h"
 

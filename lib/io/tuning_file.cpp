@@ -19,9 +19,9 @@
 #include <vector>
 
 #include "estimation/measurement.h"
-#include "io/config_loader.h"
 #include "fileio/text_file.h"
 #include "fileio/yaml_reader.h"
+#include "io/config_loader.h"
 #include "reduced/ride_state.h"
 
 namespace ridesense::io {

@@ -13,9 +13,9 @@
 
 #include "evaluation/metrics.h"
 #include "fileio/hdf5_file.h"
+#include "fileio/text_file.h"
 #include "io/paper_tables.h"
 #include "io/reference_file.h"
-#include "fileio/text_file.h"
 #include "pipeline/output_error.h"
 #include "pipeline/tables.h"
 

@@ -11,10 +11,10 @@
 #include <stdexcept>
 #include <thread>
 
+#include "fileio/text_file.h"
 #include "io/openloop_file.h"
 #include "io/paper_tables.h"
 #include "io/reference_file.h"
-#include "fileio/text_file.h"
 #include "pipeline/output_error.h"
 #include "pipeline/tables.h"
 #include "reduced/open_loop.h"

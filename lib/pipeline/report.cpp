@@ -15,8 +15,8 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "io/paper_tables.h"
 #include "fileio/text_file.h"
+#include "io/paper_tables.h"
 #include "pipeline/consistency.h"
 #include "pipeline/evaluate.h"
 #include "pipeline/tables.h"

@@ -7,8 +7,8 @@
 
 #include "io/config_loader.h"
 #include "multibody/vehicle_model.h"
-#include "reduced_fit/fit.h"
 #include "reduced/reduced_model.h"
+#include "reduced_fit/fit.h"
 
 namespace ridesense::estimation::test_support {
 

@@ -22,12 +22,12 @@
 #include <thread>
 
 #include "fileio/config_error.h"
-#include "io/config_loader.h"
 #include "fileio/hdf5_file.h"
+#include "fileio/yaml_reader.h"
+#include "io/config_loader.h"
 #include "io/paper_tables.h"
 #include "io/reduced_model_file.h"
 #include "io/tuning_file.h"
-#include "fileio/yaml_reader.h"
 
 namespace ridesense::io {
 namespace {

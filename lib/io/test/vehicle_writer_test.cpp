@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "io/config_loader.h"
 #include "fileio/text_file.h"
+#include "io/config_loader.h"
 #include "vehicle/perturbation.h"
 
 namespace ridesense::io {

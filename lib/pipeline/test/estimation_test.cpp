@@ -6,8 +6,8 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
-#include "io/config_loader.h"
 #include "fileio/hdf5_file.h"
+#include "io/config_loader.h"
 #include "io/tuning_file.h"
 #include "pipeline/generate.h"
 #include "pipeline/tuneq.h"

@@ -8,9 +8,9 @@
 #include <unistd.h>
 
 #include "estimation/measurement.h"
+#include "fileio/text_file.h"
 #include "io/config_loader.h"
 #include "io/paper_tables.h"
-#include "fileio/text_file.h"
 #include "pipeline/ekf_run.h"
 #include "pipeline/generate.h"
 #include "pipeline/report.h"

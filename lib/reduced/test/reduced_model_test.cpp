@@ -7,8 +7,8 @@
 
 #include "io/config_loader.h"
 #include "multibody/simulator.h"
-#include "reduced_fit/fit.h"
 #include "reduced/open_loop.h"
+#include "reduced_fit/fit.h"
 
 namespace ridesense::reduced {
 namespace {

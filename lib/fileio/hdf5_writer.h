@@ -36,7 +36,7 @@ struct Hdf5WriteOptions {
   void validate() const;
 };
 
-/// Writes one HDF5 file crash-safely (see the file comment). Typical use:
+/// Writes one HDF5 file crash-safely (guarantees in fileio/hdf5_file.h). Typical use:
 ///   Hdf5Writer out("data/reference/bump_v5.0_h0.05_l1.00_both.h5");
 ///   out.set_format("ridesense-reference", 1);
 ///   out.write_table("/truth/z", table);

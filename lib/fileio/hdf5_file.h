@@ -7,7 +7,6 @@
 // and, internal to lib/fileio: hdf5_detail.h (HDF5 error stack to one line, RAII ids, object
 // paths) and hdf5_temp_file.h (temporary names, their registry and stale-file cleanup).
 //
-//
 // Guarantees (details and reasons in docs/hdf5.md):
 // - A final path is never opened for writing. Hdf5Writer writes a temporary file beside it,
 //   "<stem>.<pid>.<n><ext>.tmp" for "<stem><ext>" (run.h5 -> run.4242.7.h5.tmp: unique per

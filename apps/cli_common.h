@@ -9,8 +9,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "io/config_error.h"
-#include "io/hdf5_file.h"
+#include "fileio/config_error.h"
+#include "fileio/hdf5_file.h"
 #include "math/demand.h"
 
 namespace ridesense::apps {

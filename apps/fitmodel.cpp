@@ -15,7 +15,7 @@
 #include "io/reduced_model_file.h"
 #include "pipeline/fit_model.h"
 #include "pipeline/openloop.h"
-#include "reduced/fit.h"
+#include "reduced_fit/fit.h"
 
 using namespace ridesense;
 

@@ -18,8 +18,8 @@
 
 #include "cli_common.h"
 
+#include "fileio/text_file.h"
 #include "io/config_loader.h"
-#include "io/text_file.h"
 #include "multibody/static_equilibrium.h"
 #include "multibody/suspension_kinematics.h"
 #include "pipeline/generate.h"

@@ -22,8 +22,8 @@
 #include <optional>
 #include <string>
 
+#include "fileio/hdf5_file.h"
 #include "io/config_loader.h"
-#include "io/hdf5_file.h"
 #include "multibody/sensors.h"
 #include "multibody/simulator.h"
 

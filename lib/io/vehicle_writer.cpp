@@ -7,7 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "io/text_file.h"
+#include "fileio/text_file.h"
 #include "vehicle/hardpoint_fields.h"
 
 namespace ridesense::io {

@@ -3,10 +3,10 @@
 #include <chrono>
 #include <cstdio>
 
+#include "fileio/text_file.h"
 #include "io/config_loader.h"
 #include "io/reduced_model_file.h"
 #include "io/reference_file.h"
-#include "io/text_file.h"
 #include "multibody/vehicle_model.h"
 #include "pipeline/generate.h"
 

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "reduced/fit.h"
+#include "reduced_fit/fit.h"
 
 namespace ridesense::pipeline {
 

@@ -8,8 +8,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "fileio/text_file.h"
 #include "io/reference_file.h"
-#include "io/text_file.h"
 #include "io/vehicle_writer.h"
 #include "math/demand.h"
 #include "pipeline/generate.h"

@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "fileio/text_file.h"
 #include "io/config_loader.h"
-#include "io/text_file.h"
 #include "vehicle/perturbation.h"
 
 namespace ridesense::io {

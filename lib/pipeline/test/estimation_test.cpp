@@ -6,12 +6,12 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include "fileio/hdf5_file.h"
 #include "io/config_loader.h"
-#include "io/hdf5_file.h"
 #include "io/tuning_file.h"
 #include "pipeline/generate.h"
 #include "pipeline/tuneq.h"
-#include "reduced/fit.h"
+#include "reduced_fit/fit.h"
 
 namespace ridesense::pipeline {
 namespace {

@@ -8,8 +8,8 @@
 #include "io/config_loader.h"
 #include "math/test/jacobian_expect.h"
 #include "multibody/simulator.h"
-#include "reduced/fit.h"
 #include "reduced/open_loop.h"
+#include "reduced_fit/fit.h"
 
 namespace ridesense::reduced {
 namespace {

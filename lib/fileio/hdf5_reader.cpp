@@ -202,6 +202,20 @@ struct Hdf5Reader::State {
          attribute_problem(name, "is " + describe_type(type) + ", expected " + expected));
   }
 
+  // The attribute `name` of the object at object_path, holding exactly one value of type class
+  // `expected_class` (`expected` names it in the message), and its type.
+  struct ScalarAttribute {
+    Handle attribute, type;
+  };
+  ScalarAttribute open_scalar_attribute(const std::string& object_path, const std::string& name,
+                                        H5T_class_t expected_class, const char* expected) const {
+    ScalarAttribute a{open_attribute(object_path, name), Handle()};
+    if (scalar_attribute_class(a.attribute.get(), object_path, name, a.type) != expected_class) {
+      wrong_type(object_path, name, a.type.get(), expected);
+    }
+    return a;
+  }
+
   std::vector<std::string> strings_of_attribute(const std::string& object_path,
                                                 const std::string& name) const {
     const Where where = at(object_path);
@@ -221,14 +235,10 @@ struct Hdf5Reader::State {
   }
 
   std::string string_of_attribute(const std::string& object_path, const std::string& name) const {
-    Handle attribute = open_attribute(object_path, name);
-    Handle type;
-    if (scalar_attribute_class(attribute.get(), object_path, name, type) != H5T_STRING) {
-      wrong_type(object_path, name, type.get(), "string");
-    }
-    Handle space = checked(H5Aget_space(attribute.get()), H5Sclose, at(object_path),
+    const ScalarAttribute a = open_scalar_attribute(object_path, name, H5T_STRING, "string");
+    Handle space = checked(H5Aget_space(a.attribute.get()), H5Sclose, at(object_path),
                            "cannot read an attribute dataspace");
-    return read_strings(attribute.get(), Source::kAttribute, type.get(), space.get(),
+    return read_strings(a.attribute.get(), Source::kAttribute, a.type.get(), space.get(),
                         at(object_path), "attribute " + quoted(name))
         .front();
   }
@@ -374,13 +384,9 @@ std::string Hdf5Reader::string_attribute(const std::string& object_path,
 double Hdf5Reader::double_attribute(const std::string& object_path, const std::string& name) const {
   ApiLock lock;
   const State& s = open_state();
-  Handle attribute = s.open_attribute(object_path, name);
-  Handle type;
-  if (s.scalar_attribute_class(attribute.get(), object_path, name, type) != H5T_FLOAT) {
-    s.wrong_type(object_path, name, type.get(), "float");
-  }
+  const State::ScalarAttribute a = s.open_scalar_attribute(object_path, name, H5T_FLOAT, "float");
   double value = 0.0;
-  check(H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, &value), s.at(object_path),
+  check(H5Aread(a.attribute.get(), H5T_NATIVE_DOUBLE, &value), s.at(object_path),
         ("cannot read attribute " + quoted(name)).c_str());
   return value;
 }
@@ -389,17 +395,14 @@ std::int64_t Hdf5Reader::int_attribute(const std::string& object_path,
                                        const std::string& name) const {
   ApiLock lock;
   const State& s = open_state();
-  Handle attribute = s.open_attribute(object_path, name);
-  Handle type;
-  if (s.scalar_attribute_class(attribute.get(), object_path, name, type) != H5T_INTEGER) {
-    s.wrong_type(object_path, name, type.get(), "integer");
-  }
+  const State::ScalarAttribute a =
+      s.open_scalar_attribute(object_path, name, H5T_INTEGER, "integer");
   const Where where = s.at(object_path);
   const std::string what = "cannot read attribute " + quoted(name);
-  if (H5Tget_sign(type.get()) == H5T_SGN_NONE) {
+  if (H5Tget_sign(a.type.get()) == H5T_SGN_NONE) {
     // Read unsigned as unsigned: HDF5 would clip silently on conversion.
     std::uint64_t value = 0;
-    check(H5Aread(attribute.get(), H5T_NATIVE_UINT64, &value), where, what.c_str());
+    check(H5Aread(a.attribute.get(), H5T_NATIVE_UINT64, &value), where, what.c_str());
     if (value > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
       fail(s.path, object_path,
            attribute_problem(name,
@@ -408,7 +411,7 @@ std::int64_t Hdf5Reader::int_attribute(const std::string& object_path,
     return static_cast<std::int64_t>(value);
   }
   std::int64_t value = 0;
-  check(H5Aread(attribute.get(), H5T_NATIVE_INT64, &value), where, what.c_str());
+  check(H5Aread(a.attribute.get(), H5T_NATIVE_INT64, &value), where, what.c_str());
   return value;
 }
 
@@ -416,16 +419,13 @@ std::uint64_t Hdf5Reader::uint_attribute(const std::string& object_path,
                                          const std::string& name) const {
   ApiLock lock;
   const State& s = open_state();
-  Handle attribute = s.open_attribute(object_path, name);
-  Handle type;
-  if (s.scalar_attribute_class(attribute.get(), object_path, name, type) != H5T_INTEGER) {
-    s.wrong_type(object_path, name, type.get(), "integer");
-  }
+  const State::ScalarAttribute a =
+      s.open_scalar_attribute(object_path, name, H5T_INTEGER, "integer");
   const Where where = s.at(object_path);
   const std::string what = "cannot read attribute " + quoted(name);
-  if (H5Tget_sign(type.get()) == H5T_SGN_2) {
+  if (H5Tget_sign(a.type.get()) == H5T_SGN_2) {
     std::int64_t value = 0;
-    check(H5Aread(attribute.get(), H5T_NATIVE_INT64, &value), where, what.c_str());
+    check(H5Aread(a.attribute.get(), H5T_NATIVE_INT64, &value), where, what.c_str());
     if (value < 0) {
       fail(s.path, object_path,
            attribute_problem(name, "has negative value " + std::to_string(value) +
@@ -434,7 +434,7 @@ std::uint64_t Hdf5Reader::uint_attribute(const std::string& object_path,
     return static_cast<std::uint64_t>(value);
   }
   std::uint64_t value = 0;
-  check(H5Aread(attribute.get(), H5T_NATIVE_UINT64, &value), where, what.c_str());
+  check(H5Aread(a.attribute.get(), H5T_NATIVE_UINT64, &value), where, what.c_str());
   return value;
 }
 

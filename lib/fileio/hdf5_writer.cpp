@@ -128,6 +128,10 @@ struct Hdf5Writer::State {
     }
   }
 
+  // A one-value attribute (not the status attribute), written through write_attribute().
+  void write_scalar_attribute(const std::string& object_path, const std::string& name,
+                              hid_t file_type, hid_t mem_type, const void* value);
+
   void write_attribute(const std::string& object_path, const std::string& name, hid_t file_type,
                        hid_t mem_type, hid_t space, const void* buffer) {
     check_object_path(object_path, temp_path, /*allow_root=*/true);
@@ -315,31 +319,33 @@ void Hdf5Writer::set_attribute(const std::string& object_path, const std::string
   set_attribute(object_path, name, std::string(value));
 }
 
+void Hdf5Writer::State::write_scalar_attribute(const std::string& object_path,
+                                               const std::string& name, hid_t file_type,
+                                               hid_t mem_type, const void* value) {
+  check_not_status(temp_path, object_path, name);
+  Handle space = make_scalar_space(at(object_path));
+  write_attribute(object_path, name, file_type, mem_type, space.get(), value);
+}
+
 void Hdf5Writer::set_attribute(const std::string& object_path, const std::string& name,
                                double value) {
   ApiLock lock;
-  State& s = open_state("set_attribute");
-  check_not_status(s.temp_path, object_path, name);
-  Handle space = make_scalar_space(s.at(object_path));
-  s.write_attribute(object_path, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, space.get(), &value);
+  open_state("set_attribute")
+      .write_scalar_attribute(object_path, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value);
 }
 
 void Hdf5Writer::set_attribute(const std::string& object_path, const std::string& name,
                                std::int64_t value) {
   ApiLock lock;
-  State& s = open_state("set_attribute");
-  check_not_status(s.temp_path, object_path, name);
-  Handle space = make_scalar_space(s.at(object_path));
-  s.write_attribute(object_path, name, H5T_STD_I64LE, H5T_NATIVE_INT64, space.get(), &value);
+  open_state("set_attribute")
+      .write_scalar_attribute(object_path, name, H5T_STD_I64LE, H5T_NATIVE_INT64, &value);
 }
 
 void Hdf5Writer::set_attribute(const std::string& object_path, const std::string& name,
                                std::uint64_t value) {
   ApiLock lock;
-  State& s = open_state("set_attribute");
-  check_not_status(s.temp_path, object_path, name);
-  Handle space = make_scalar_space(s.at(object_path));
-  s.write_attribute(object_path, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, space.get(), &value);
+  open_state("set_attribute")
+      .write_scalar_attribute(object_path, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, &value);
 }
 
 void Hdf5Writer::set_attribute(const std::string& object_path, const std::string& name,

@@ -16,15 +16,6 @@ namespace ridesense::io {
 
 namespace {
 
-std::string join(const std::vector<std::string>& words) {
-  std::string out;
-  for (const std::string& word : words) {
-    if (!out.empty()) out += ", ";
-    out += word;
-  }
-  return out;
-}
-
 std::string expectation(Bound bound) {
   switch (bound) {
     case Bound::kFinite: return "a finite number";
@@ -251,7 +242,7 @@ std::string read_string(const YAML::Node& node, const Location& where) {
 
 std::string read_enum(const YAML::Node& node, const Location& where,
                       const std::vector<std::string>& allowed) {
-  const std::string expected = "one of " + join(allowed);
+  const std::string expected = "one of " + join_words(allowed);
   if (!node.IsScalar()) where.fail("not a string", describe(node), expected);
   const std::string& text = node.Scalar();
   if (std::find(allowed.begin(), allowed.end(), text) == allowed.end()) {
@@ -266,7 +257,7 @@ MapReader::MapReader(const YAML::Node& node, std::string file, std::string path,
                      std::vector<std::string> allowed_keys, UnknownKeys unknown)
     : file_(std::move(file)), path_(std::move(path)), line_(line_of(node)) {
   const std::string expected_map =
-      allowed_keys.empty() ? "a map" : "a map with keys " + join(allowed_keys);
+      allowed_keys.empty() ? "a map" : "a map with keys " + join_words(allowed_keys);
   if (!node.IsMap()) location().fail("not a map", describe(node), expected_map);
   for (const auto& pair : node) {
     const YAML::Node& key_node = pair.first;
@@ -283,8 +274,8 @@ MapReader::MapReader(const YAML::Node& node, std::string file, std::string path,
     }
     if (unknown == UnknownKeys::kReject &&
         std::find(allowed_keys.begin(), allowed_keys.end(), key) == allowed_keys.end()) {
-      Location{file_, line_of(key_node), child_path(key)}.fail("unknown key", key,
-                                                               "one of " + join(allowed_keys));
+      Location{file_, line_of(key_node), child_path(key)}.fail(
+          "unknown key", key, "one of " + join_words(allowed_keys));
     }
     entries_.push_back(Entry{key, key_node, pair.second});
   }
@@ -400,7 +391,7 @@ bool MapReader::optional_bool(const std::string& key, bool fallback) const {
 
 std::string MapReader::require_enum(const std::string& key,
                                     const std::vector<std::string>& allowed) const {
-  return read_enum(require(key, "one of " + join(allowed)).value, location(key), allowed);
+  return read_enum(require(key, "one of " + join_words(allowed)).value, location(key), allowed);
 }
 
 std::string MapReader::optional_enum(const std::string& key,
@@ -439,7 +430,7 @@ std::vector<double> MapReader::require_double_list(const std::string& key, Bound
 
 std::vector<std::string> MapReader::require_enum_list(
     const std::string& key, const std::vector<std::string>& allowed) const {
-  const std::string expected = "a non-empty sequence of: " + join(allowed);
+  const std::string expected = "a non-empty sequence of: " + join_words(allowed);
   const YAML::Node& sequence = require_sequence(require(key, expected), expected);
   if (sequence.size() == 0) fail(key, "empty sequence", describe(sequence), expected);
   std::vector<std::string> values;
@@ -454,14 +445,14 @@ MapReader MapReader::nested_map(const Entry& entry, std::vector<std::string> all
   // reported at its key's line, not at the next token's.
   if (!entry.value.IsMap()) {
     location(entry.key).fail("not a map", describe(entry.value),
-                             "a map with keys " + join(allowed_keys));
+                             "a map with keys " + join_words(allowed_keys));
   }
   return MapReader(entry.value, file_, child_path(entry.key), std::move(allowed_keys));
 }
 
 MapReader MapReader::require_map(const std::string& key,
                                  std::vector<std::string> allowed_keys) const {
-  const Entry& entry = require(key, "a map with keys " + join(allowed_keys));
+  const Entry& entry = require(key, "a map with keys " + join_words(allowed_keys));
   return nested_map(entry, std::move(allowed_keys));
 }
 
@@ -482,6 +473,15 @@ std::vector<MapReader> MapReader::optional_map_list(
     maps.emplace_back(item, file_, item_location(key, maps.size(), item).path, allowed_keys);
   }
   return maps;
+}
+
+std::string join_words(const std::vector<std::string>& words) {
+  std::string out;
+  for (const std::string& word : words) {
+    if (!out.empty()) out += ", ";
+    out += word;
+  }
+  return out;
 }
 
 }  // namespace ridesense::io

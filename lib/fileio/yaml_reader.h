@@ -67,6 +67,8 @@ std::string read_string(const YAML::Node& node, const Location& where);
 /// A string from `allowed`.
 std::string read_enum(const YAML::Node& node, const Location& where,
                       const std::vector<std::string>& allowed);
+/// "a, b, c": the words of an expectation ("one of a, b, c").
+std::string join_words(const std::vector<std::string>& words);
 
 /// What to do with keys that are not in the allowed set.
 enum class UnknownKeys { kReject, kIgnore };

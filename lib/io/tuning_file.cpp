@@ -64,15 +64,6 @@ bool is_config_hash(const std::string& text) {
   return true;
 }
 
-std::string join(const std::vector<std::string>& words) {
-  std::string out;
-  for (const std::string& word : words) {
-    if (!out.empty()) out += ", ";
-    out += word;
-  }
-  return out;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Reading
 
@@ -302,7 +293,7 @@ void read_process_noise(const MapReader& estimator, const YAML::Node& node,
   const auto& names = reduced::state_names();
   const std::string expected = "the " + std::to_string(kStateSize) +
                                " state names of eq. 53 in order: " +
-                               join(std::vector<std::string>(names.begin(), names.end()));
+                               join_words(std::vector<std::string>(names.begin(), names.end()));
   const YAML::Node states = require_sequence(block, block_node, "states", expected);
   if (states.size() != static_cast<std::size_t>(kStateSize)) {
     block.fail("states", "wrong number of items", describe(states), expected);
@@ -546,7 +537,7 @@ const EstimatorTuning& find_estimator(const TuningFile& tuning, const std::strin
   throw ConfigError(tuning.path, top_level_key_line(tuning.text, tuning.path, "estimators"),
                     "estimators", "no tuning for this estimator", yaml_quoted(name),
                     "one of the estimators tuned in the file: " +
-                        (available.empty() ? std::string("(none)") : join(available)) +
+                        (available.empty() ? std::string("(none)") : join_words(available)) +
                         " (re-run tuneq for the others)");
 }
 

@@ -21,7 +21,7 @@ entry changed at a time, every other entry as tuneq left it:
 
 Writes <results>/tuning/<entry>-<value>/<estimator>/<id>.h5 (states only); `evaluate report`
 tabulates the mean RMSE per setting (tables/tuning_sensitivity.csv) and
-scripts/plot_tuning.py draws it. Estimator 1 by default, as in the paper. GNU parallel with
+scripts/plot_sensitivity.py draws it. Estimator 1 by default, as in the paper. GNU parallel with
 --joblog/--resume; job list <results>/sweeps/tuning/jobs.txt (docs/sweeps.md).
 EOF
 }

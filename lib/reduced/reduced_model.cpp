@@ -165,14 +165,11 @@ ConstraintValue ReducedModel::continued_constraint(int corner, const Vec7& z, do
   const std::array<double, 16> hq = q.hessian();
   f.value = q(c);
   for (int b = 0; b < 4; ++b) f.value += g[b] * (v[b] - c[b]);
-  // d f / d v_a = g_a(c) + [a free] sum over frozen b of H_ab (v_b - c_b); d^2 f / d v_a d v_b =
-  // H_ab unless both a and b are frozen (then 0).
+  // d f / d v_a = g_a(c) + [a free] sum over frozen b of H_ab (v_b - c_b).
   for (int a = 0; a < 4; ++a) {
     f.gradient[a] = g[a];
-    for (int b = 0; b < 4; ++b) {
+    for (int b = 0; b < 4; ++b)
       if (!frozen[a] && frozen[b]) f.gradient[a] += hq[a * 4 + b] * (v[b] - c[b]);
-      f.hessian[a * 4 + b] = frozen[a] && frozen[b] ? 0.0 : hq[a * 4 + b];
-    }
   }
   return f;
 }

@@ -77,13 +77,12 @@ struct ModelDerivatives {
   Vec4 motion_ratio = Vec4::Zero();  ///< MR_i at the state [-]
 };
 
-/// f*_i continued linearly beyond a box (ReducedModel::continued_constraint): its value [m], its
-/// gradient with respect to v = (dz_CG, dphi, dtheta, dz_i) [m/m, m/rad] and its Hessian
-/// (row-major 4 x 4, piecewise constant), all exact derivatives of the value.
+/// f*_i continued linearly beyond a box (ReducedModel::continued_constraint): its value [m] and
+/// its gradient with respect to v = (dz_CG, dphi, dtheta, dz_i) [m/m, m/rad], the exact
+/// derivative of the value.
 struct ConstraintValue {
   double value = 0.0;
   std::array<double, 4> gradient{};
-  std::array<double, 16> hessian{};
 };
 
 /// How f_c relates the strut-length rates to the ride coordinates.

@@ -33,12 +33,18 @@ cd "$(rs_repo_root)"
 
 rs_sweep_require "${TAG}" "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
   "${rs_sweep_tuning}"
+# What every job reads (remote mode copies it to each host; configs/paper_tables.yaml is ekf-run's
+# default --paper).
+rs_sweep_inputs "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
+  "${rs_sweep_tuning}" configs/paper_tables.yaml
 noise_jobs() {
   local kind scale est estimators
   for kind in imu deflection; do
     for scale in 0.5 0.25; do
       if [[ ${kind} == imu ]]; then estimators=(imu imu+deflection); else estimators=(imu+deflection); fi
       for est in "${estimators[@]}"; do
+        # Two jobs share each --out folder: each returns its estimator's folder only.
+        rs_sweep_files --return "${rs_sweep_results}/noise/${kind}-${scale}/${est}"
         printf '%q %q --model %q --tuning %q --estimator %s --%s-noise-scale %s --out %q --states-only --jobs 1 --quiet\n' \
           "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
           "${rs_sweep_tuning}" "${est}" "${kind}" "${scale}" \

@@ -59,9 +59,15 @@ rs_sweep_require "${TAG}" "${rs_sweep_bin}/mbsim" "${rs_sweep_bin}/fitmodel" "${
 if ((!rs_sweep_list_only)); then
   "${rs_sweep_bin}/mbsim" perturb --vehicle "${vehicle}" --seed "${seed}" --sets "${sets}" --out-dir "${pdir}" >&2
 fi
+# What every job reads (remote mode copies it to each host; configs/paper_tables.yaml is ekf-run's
+# default --paper); each job also reads its vehicle and returns its model and estimates.
+rs_sweep_inputs "${rs_sweep_bin}/fitmodel" "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_tuning}" \
+  configs/paper_tables.yaml
 perturbation_jobs() {
   local k
   for ((k = 1; k <= sets; ++k)); do
+    rs_sweep_files --transfer "${pdir}/vehicle_p${k}.yaml" \
+      --return "${pdir}/reduced_p${k}.yaml" --return "${rs_sweep_results}/perturbation/p${k}"
     # --samples '': no fit samples CSV; its default path (results/fit/samples.csv) is one file for
     # every job, and two jobs writing it at once collide on its temporary name.
     printf '%q fit --vehicle %q --out %q --samples "" && ' "${rs_sweep_bin}/fitmodel" \

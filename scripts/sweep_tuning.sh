@@ -52,7 +52,12 @@ zcg_values=(1e-6 1e-4 1e-2)
 
 rs_sweep_require "${TAG}" "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
   "${rs_sweep_tuning}"
+# What every job reads (remote mode copies it to each host; configs/paper_tables.yaml is ekf-run's
+# default --paper).
+rs_sweep_inputs "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
+  "${rs_sweep_tuning}" configs/paper_tables.yaml
 job() {  # <option> <entry> <value>
+  rs_sweep_files --return "${rs_sweep_results}/tuning/$2-$3"
   printf '%q %q --model %q --tuning %q --estimator %s --%s %s --out %q --states-only --jobs 1 --quiet\n' \
     "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
     "${rs_sweep_tuning}" "${estimator}" "$1" "$3" "${rs_sweep_results}/tuning/$2-$3"

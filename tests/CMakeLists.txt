@@ -62,3 +62,6 @@ add_test(NAME layers_check
 add_test(NAME layers_check_self_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.py --self-test)
 set_tests_properties(layers_check layers_check_self_test PROPERTIES LABELS layers TIMEOUT 60)
+
+# The sweeps' remote mode with a stand-in for ssh (tests/remote/, docs/sweeps.md).
+add_subdirectory(remote)

@@ -7,8 +7,12 @@
 # interrupted sweep skips the jobs that already finished. Each job writes its log to
 #   <results>/sweeps/<name>/logs/<job number>.log
 # The same jobs.txt runs on a cluster (docs/sweeps.md):
-#   parallel --sshloginfile nodes.txt --joblog joblog --resume < jobs.txt
 #   sbatch --array=1-$(wc -l < jobs.txt) --wrap 'sed -n "${SLURM_ARRAY_TASK_ID}p" jobs.txt | bash'
+# and, without a shared file system, on GNU parallel's remote mode (--remote <sshloginfile>): each
+# job also names the files it needs and the files it makes (rs_sweep_files, rs_sweep_inputs), in
+#   <results>/sweeps/<name>/remote.tsv
+# (the job, then its files to transfer, then its files to return, tab-separated), from which
+# rs_sweep_run builds parallel's --basefile, --transferfile and --return.
 #
 # Functions are prefixed rs_sweep_.
 
@@ -22,6 +26,16 @@ rs_sweep_bin=build/apps
 rs_sweep_list_only=0
 rs_sweep_retry_failed=0
 rs_sweep_jobs_file=""  # set by rs_sweep_write_jobs
+rs_sweep_jobs_given=0  # 1 if --jobs was given (remote mode: slots on every host, else N/host)
+rs_sweep_remote=""     # --remote: GNU parallel's sshloginfile; empty: local mode
+rs_sweep_ssh=""        # --ssh: the ssh command (parallel --ssh); empty: ssh
+rs_sweep_remote_workdir=""  # --remote-workdir; empty: ridesense-sweeps/<name>-<hash> (rs_sweep_run)
+# Remote mode, filled by the sweep script: the inputs every job reads (rs_sweep_inputs) and, job
+# by job in the order of the job list, the files each one reads and writes (rs_sweep_files).
+rs_sweep_input_files=()
+rs_sweep_job_files=()  # one entry a job: a tab before each of its transfers, then its returns
+rs_sweep_n_transfer=0  # files to transfer of every job
+rs_sweep_n_return=0    # files to return of every job
 
 rs_sweep_usage() {
   cat <<EOF
@@ -34,6 +48,17 @@ rs_sweep_usage() {
   --bin DIR       folder of the ridesense executables (default: build/apps)
   --list          print the job list and exit (nothing is run)
   --retry-failed  run again the jobs the joblog records as failed
+  --remote FILE   run the jobs on the hosts of FILE (GNU parallel's --sshloginfile: one
+                  sshlogin a line, e.g. "4/node01" for 4 jobs there) without a shared file
+                  system: parallel copies each job's inputs there and brings its results and
+                  log back (docs/sweeps.md, "Remote mode"). Every path must then be relative
+                  to the repository root; --jobs N is then the jobs on every host (default: the
+                  N/ of each line, else the host's cores)
+  --ssh CMD       with --remote: the ssh command (parallel --ssh; default ssh)
+  --remote-workdir DIR
+                  with --remote: the work folder on each host, relative to the login folder or
+                  absolute (default ridesense-sweeps/<sweep>-<hash of this host and the
+                  results folder>); removed at the end of the sweep
   -h, --help      this help
 EOF
 }
@@ -54,7 +79,7 @@ rs_sweep_parse_args() {
   shift
   while (($# > 0)); do
     case "$1" in
-      --jobs) rs_need_value "${tag}" "$1" $#; rs_sweep_jobs="$2"; shift ;;
+      --jobs) rs_need_value "${tag}" "$1" $#; rs_sweep_jobs="$2"; rs_sweep_jobs_given=1; shift ;;
       --results) rs_need_value "${tag}" "$1" $#; rs_sweep_results="$2"; shift ;;
       --data) rs_need_value "${tag}" "$1" $#; rs_sweep_data="$2"; shift ;;
       --models) rs_need_value "${tag}" "$1" $#; rs_sweep_models="$2"; shift ;;
@@ -62,6 +87,9 @@ rs_sweep_parse_args() {
       --bin) rs_need_value "${tag}" "$1" $#; rs_sweep_bin="$2"; shift ;;
       --list) rs_sweep_list_only=1 ;;
       --retry-failed) rs_sweep_retry_failed=1 ;;
+      --remote) rs_need_value "${tag}" "$1" $#; rs_sweep_remote="$2"; shift ;;
+      --ssh) rs_need_value "${tag}" "$1" $#; rs_sweep_ssh="$2"; shift ;;
+      --remote-workdir) rs_need_value "${tag}" "$1" $#; rs_sweep_remote_workdir="$2"; shift ;;
       -h | --help) return 2 ;;
       *) rs_usage_die "${tag}" "unknown argument '$1'" ;;
     esac
@@ -69,7 +97,41 @@ rs_sweep_parse_args() {
   done
   rs_require_positive_int "${tag}" --jobs "${rs_sweep_jobs}"
   [[ -n "${rs_sweep_tuning}" ]] || rs_sweep_tuning="${rs_sweep_models}/tuning.yaml"
+  rs_sweep_check_remote_args "${tag}"
   return 0
+}
+
+# rs_sweep_check_remote_args <tag>: the remote-mode options together: --ssh and --remote-workdir
+# only with --remote; with it, the sshloginfile names a host and every path option is relative.
+rs_sweep_check_remote_args() {
+  local tag="$1"
+  if [[ -z "${rs_sweep_remote}" ]]; then
+    [[ -z "${rs_sweep_ssh}" ]] || rs_usage_die "${tag}" "--ssh '${rs_sweep_ssh}' needs --remote"
+    [[ -z "${rs_sweep_remote_workdir}" ]] || rs_usage_die "${tag}" "--remote-workdir '${rs_sweep_remote_workdir}' needs --remote"
+    return 0
+  fi
+  [[ "${rs_sweep_remote_workdir}" != *..* ]] || rs_usage_die "${tag}" "--remote-workdir expects a folder without '..', got '${rs_sweep_remote_workdir}'"
+  rs_sweep_require_relative "${tag}" --results "${rs_sweep_results}"
+  rs_sweep_require_relative "${tag}" --data "${rs_sweep_data}"
+  rs_sweep_require_relative "${tag}" --models "${rs_sweep_models}"
+  rs_sweep_require_relative "${tag}" --tuning "${rs_sweep_tuning}"
+  rs_sweep_require_relative "${tag}" --bin "${rs_sweep_bin}"
+  ((rs_sweep_list_only)) && return 0
+  [[ -f "${rs_sweep_remote}" && -r "${rs_sweep_remote}" ]] \
+    || rs_bad_input_die "${tag}" "--remote ${rs_sweep_remote}: missing (expected GNU parallel's sshloginfile: one sshlogin a line, e.g. 4/node01)"
+  grep -qv -e '^[[:space:]]*$' -e '^[[:space:]]*#' "${rs_sweep_remote}" \
+    || rs_bad_input_die "${tag}" "--remote ${rs_sweep_remote}: no host in the file (expected one sshlogin a line, e.g. 4/node01)"
+}
+
+# rs_sweep_require_relative <tag> <flag> <path>: in remote mode a path must be relative to the
+# repository root and stay inside it (no '..'): the jobs run in a work folder on each host, where
+# parallel puts the transferred files at the same relative paths. A usage error otherwise.
+rs_sweep_require_relative() {
+  [[ -n "${rs_sweep_remote}" ]] || return 0
+  local tag="$1" flag="$2" path="$3"
+  if [[ "${path}" == /* || "/${path}/" == */../* ]]; then
+    rs_usage_die "${tag}" "${flag} '${path}': with --remote every path must be relative to the repository root, without '..'"
+  fi
 }
 
 # rs_sweep_require <tag> <file or folder>...: each must exist (the inputs of the sweep), else
@@ -84,14 +146,62 @@ rs_sweep_require() {
   done
 }
 
+# rs_sweep_inputs <path>...: the inputs every job reads (executables, the reference dataset, the
+# model and tuning files, and the files the tools read by default), relative to the repository
+# root. Remote mode copies them to every host once, before its first job (parallel --basefile).
+rs_sweep_inputs() {
+  rs_sweep_input_files+=("$@")
+}
+
+# rs_sweep_files [--transfer <path>]... [--return <path>]...: the files of the job that the job
+# generator prints next: those it alone reads (copied to its host before it runs: parallel
+# --transferfile) and those it writes (copied back after it ran: parallel --return), relative to
+# the repository root. A returned folder comes back whole, so two jobs must not return the same
+# folder (the noise sweep returns <out>/<estimator>). Call it once before each job line; every job
+# of a sweep names as many of each.
+rs_sweep_files() {
+  local transfers=() returns=()
+  while (($# > 0)); do
+    case "$1" in
+      --transfer) transfers+=("$2") ;;
+      --return) returns+=("$2") ;;
+      *) rs_die rs_sweep_files "unknown argument '$1' (a bug of the sweep script)" ;;
+    esac
+    shift 2
+  done
+  if ((${#rs_sweep_job_files[@]} == 0)); then
+    rs_sweep_n_transfer=${#transfers[@]}
+    rs_sweep_n_return=${#returns[@]}
+  elif ((${#transfers[@]} != rs_sweep_n_transfer || ${#returns[@]} != rs_sweep_n_return)); then
+    rs_die rs_sweep_files "job $((${#rs_sweep_job_files[@]} + 1)) names ${#transfers[@]} transfers and ${#returns[@]} returns, job 1 ${rs_sweep_n_transfer} and ${rs_sweep_n_return} (a bug of the sweep script)"
+  fi
+  local joined=""
+  ((${#transfers[@]} + ${#returns[@]} == 0)) \
+    || joined="$(printf '\t%s' "${transfers[@]+"${transfers[@]}"}" "${returns[@]+"${returns[@]}"}")"
+  rs_sweep_job_files+=("${joined}")
+}
+
 # rs_sweep_write_jobs <name> <function>: writes what <function> prints, one job a line, to the job
 # list <results>/sweeps/<name>/jobs.txt (through a .tmp and a rename) and sets rs_sweep_jobs_file.
-# With --list it then prints the list and exits 0.
+# The files the jobs named with rs_sweep_files go with them into remote.tsv beside it (the job,
+# its transfers, its returns; tab-separated). With --list it then prints the list and exits 0.
 rs_sweep_write_jobs() {
   local name="$1" generate="$2"
   rs_sweep_jobs_file="${rs_sweep_results}/sweeps/${name}/jobs.txt"
+  local remote_tsv="${rs_sweep_results}/sweeps/${name}/remote.tsv"
   mkdir -p "$(dirname "${rs_sweep_jobs_file}")"
+  rs_sweep_job_files=()
   "${generate}" > "${rs_sweep_jobs_file}.tmp"
+  local n
+  n="$(wc -l < "${rs_sweep_jobs_file}.tmp")"
+  ((${#rs_sweep_job_files[@]} == n)) \
+    || rs_die rs_sweep_write_jobs "${name}: ${n} jobs but ${#rs_sweep_job_files[@]} rs_sweep_files calls (a bug of the sweep script)"
+  local i=0 line
+  while IFS= read -r line; do
+    printf '%s%s\n' "${line}" "${rs_sweep_job_files[i]}"
+    i=$((i + 1))
+  done < "${rs_sweep_jobs_file}.tmp" > "${remote_tsv}.tmp"
+  mv -f "${remote_tsv}.tmp" "${remote_tsv}"
   mv -f "${rs_sweep_jobs_file}.tmp" "${rs_sweep_jobs_file}"
   if ((rs_sweep_list_only)); then
     cat "${rs_sweep_jobs_file}"
@@ -122,10 +232,15 @@ rs_sweep_run() {
   local total done_before
   total="$(grep -c . "${jobs_file}")"
   done_before="$(rs_sweep_finished "${joblog}")"
-  rs_log "${tag}" "${total} jobs (${done_before} already finished), ${rs_sweep_jobs} at once; joblog ${joblog}"
   local status=0
-  parallel --jobs "${rs_sweep_jobs}" --joblog "${joblog}" "${resume[@]}" \
-    "bash -c {} > ${dir}/logs/{#}.log 2>&1" :::: "${jobs_file}" || status=$?
+  if [[ -n "${rs_sweep_remote}" ]]; then
+    rs_log "${tag}" "${total} jobs (${done_before} already finished) on the hosts of ${rs_sweep_remote}; joblog ${joblog}"
+    rs_sweep_run_remote "${tag}" "${name}" "${joblog}" "${resume[@]}" || status=$?
+  else
+    rs_log "${tag}" "${total} jobs (${done_before} already finished), ${rs_sweep_jobs} at once; joblog ${joblog}"
+    parallel --jobs "${rs_sweep_jobs}" --joblog "${joblog}" "${resume[@]}" \
+      "bash -c {} > ${dir}/logs/{#}.log 2>&1" :::: "${jobs_file}" || status=$?
+  fi
   local failed
   failed="$(rs_sweep_failed "${joblog}")"
   if [[ -n "${failed}" ]]; then
@@ -137,6 +252,81 @@ rs_sweep_run() {
   ((status == 0)) || { rs_log "${tag}" "GNU parallel exited with ${status}"; return 1; }
   rs_log "${tag}" "all ${total} jobs finished"
   return 0
+}
+
+# rs_sweep_run_remote <tag> <name> <joblog> <resume option>: remote mode of rs_sweep_run. Runs
+# <results>/sweeps/<name>/remote.tsv with GNU parallel on the hosts of --remote, in one work
+# folder per host (see rs_sweep_remote_workdir_of):
+#   --basefile     each rs_sweep_inputs path, copied once to every host before its first job
+#   --transferfile each job's own inputs (the columns after the job), before it runs
+#   --return       each job's results (the columns after those) and its log, after it ran
+# with rsync -rLDzR (-L: a symlinked input arrives as the file or folder it points to). The job
+# runs as in local mode, `bash -c <job> > logs/<n>.log 2>&1`, in the work folder. The joblog and
+# --resume are local, as in local mode; a job the joblog calls finished whose results did not
+# come back is dropped from the joblog (so a rerun runs it again) and the sweep fails. At the end
+# (unless interrupted) the work folders are removed from every host. Returns parallel's status,
+# or 1 if results are missing.
+rs_sweep_run_remote() {
+  local tag="$1" name="$2" joblog="$3" resume_option="$4"
+  local dir="${rs_sweep_results}/sweeps/${name}"
+  local remote_tsv="${dir}/remote.tsv" logs="${dir}/logs"
+  local workdir
+  workdir="$(rs_sweep_remote_workdir_of "${name}")"
+  local common=(--sshloginfile "${rs_sweep_remote}")
+  [[ -z "${rs_sweep_ssh}" ]] || common+=(--ssh "${rs_sweep_ssh}")
+  local args=("${common[@]}" --joblog "${joblog}" "${resume_option}" --workdir "${workdir}" --rsync-opts -rLDzR --colsep '\t')
+  if ((rs_sweep_jobs_given)); then args+=(--jobs "${rs_sweep_jobs}"); else args+=(--jobs 100%); fi
+  local f k column=2
+  for f in "${rs_sweep_input_files[@]}"; do args+=(--basefile "${f}"); done
+  for ((k = 0; k < rs_sweep_n_transfer; ++k)); do args+=(--transferfile "{$((column++))}"); done
+  for ((k = 0; k < rs_sweep_n_return; ++k)); do args+=(--return "{$((column++))}"); done
+  args+=(--return "${logs}/{#}.log")
+  local q_logs status=0
+  q_logs="$(printf '%q' "${logs}")"
+  rs_log "${tag}" "work folder ${workdir} on each host; inputs copied there once: ${rs_sweep_input_files[*]}"
+  parallel "${args[@]}" "mkdir -p ${q_logs} && bash -c {1} > ${q_logs}/{#}.log 2>&1" :::: "${remote_tsv}" || status=$?
+  rs_sweep_check_returns "${tag}" "${joblog}" "${remote_tsv}" || status=1
+  # The work folders: removed on every host (a host that cannot be reached keeps its folder).
+  local q_workdir
+  q_workdir="$(printf '%q' "${workdir}")"
+  parallel "${common[@]}" --nonall "rm -rf -- ${q_workdir}; rmdir ridesense-sweeps 2>/dev/null; true" \
+    || rs_log "${tag}" "could not remove the work folder ${workdir} on every host"
+  return "${status}"
+}
+
+# rs_sweep_remote_workdir_of <name>: the work folder of the sweep on each host,
+# <--remote-workdir or ridesense-sweeps>/<name>-<12 hex digits of sha256(this host's name and the
+# absolute results folder)>: the same for a rerun of the same sweep (a resume reuses what is
+# there), another for another results folder or another submitting machine.
+rs_sweep_remote_workdir_of() {
+  local key
+  key="$(printf '%s:%s' "$(uname -n)" "$(readlink -m "${rs_sweep_results}")" | sha256sum | cut -c1-12)"
+  printf '%s/%s-%s\n' "${rs_sweep_remote_workdir:-ridesense-sweeps}" "$1" "${key}"
+}
+
+# rs_sweep_check_returns <tag> <joblog> <remote.tsv>: every file to return of each job the joblog
+# records as finished must exist here. A job whose results are missing is dropped from the joblog
+# (its lines removed, through a .tmp and a rename), so that a rerun runs it again; each is named.
+# Returns 1 if any was missing.
+rs_sweep_check_returns() {
+  local tag="$1" joblog="$2" remote_tsv="$3"
+  [[ -f "${joblog}" ]] || return 0
+  local seq missing=() fields f
+  while IFS= read -r seq; do
+    IFS=$'\t' read -r -a fields < <(sed -n "${seq}p" "${remote_tsv}")
+    for f in "${fields[@]:$((1 + rs_sweep_n_transfer))}"; do
+      if [[ ! -e "${f}" ]]; then
+        rs_log "${tag}" "job ${seq} finished but its result ${f} did not come back; it will run again"
+        missing+=("${seq}")
+        break
+      fi
+    done
+  done < <(awk -F'\t' 'NR > 1 { last[$1] = $7; sig[$1] = $8 } END { for (s in last) if (last[s] == 0 && sig[s] == 0) print s }' "${joblog}" | sort -n)
+  ((${#missing[@]} == 0)) && return 0
+  awk -F'\t' -v drop="${missing[*]}" 'BEGIN { n = split(drop, d, " "); for (i = 1; i <= n; ++i) gone[d[i]] = 1 }
+                                       NR == 1 || !($1 in gone)' "${joblog}" > "${joblog}.tmp"
+  mv -f "${joblog}.tmp" "${joblog}"
+  return 1
 }
 
 # rs_sweep_finished <joblog>: number of jobs whose last joblog entry has exit status 0.

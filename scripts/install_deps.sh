@@ -20,6 +20,8 @@ readonly PACKAGES=(
   libgtest-dev libbenchmark-dev libmatio-dev
   # drivers and plots (scripts/)
   parallel python3-matplotlib python3-h5py python3-numpy time
+  # remote mode of the sweeps (docs/sweeps.md): parallel copies files with rsync
+  rsync
 )
 
 usage() {

@@ -53,12 +53,13 @@ rs_sweep_usage() {
                   system: parallel copies each job's inputs there and brings its results and
                   log back (docs/sweeps.md, "Remote mode"). Every path must then be relative
                   to the repository root; --jobs N is then the jobs on every host (default: the
-                  N/ of each line, else the host's cores)
+                  N/ of each line, else the host's CPU threads)
   --ssh CMD       with --remote: the ssh command (parallel --ssh; default ssh)
   --remote-workdir DIR
-                  with --remote: the work folder on each host, relative to the login folder or
-                  absolute (default ridesense-sweeps/<sweep>-<hash of this host and the
-                  results folder>); removed at the end of the sweep
+                  with --remote: the folder on each host (relative to the login folder, or
+                  absolute) that holds the sweep's work folder <sweep>-<hash of this host and
+                  the results folder> (default ridesense-sweeps); the work folder is removed at
+                  the end of a run that was not interrupted
   -h, --help      this help
 EOF
 }
@@ -117,9 +118,12 @@ rs_sweep_check_remote_args() {
   rs_sweep_require_relative "${tag}" --tuning "${rs_sweep_tuning}"
   rs_sweep_require_relative "${tag}" --bin "${rs_sweep_bin}"
   ((rs_sweep_list_only)) && return 0
-  [[ -f "${rs_sweep_remote}" && -r "${rs_sweep_remote}" ]] \
+  # Relative to the repository root, as every path of the sweeps (they cd there).
+  local file="${rs_sweep_remote}"
+  [[ "${file}" == /* ]] || file="$(rs_repo_root)/${file}"
+  [[ -f "${file}" && -r "${file}" ]] \
     || rs_bad_input_die "${tag}" "--remote ${rs_sweep_remote}: missing (expected GNU parallel's sshloginfile: one sshlogin a line, e.g. 4/node01)"
-  grep -qv -e '^[[:space:]]*$' -e '^[[:space:]]*#' "${rs_sweep_remote}" \
+  grep -qv -e '^[[:space:]]*$' -e '^[[:space:]]*#' "${file}" \
     || rs_bad_input_die "${tag}" "--remote ${rs_sweep_remote}: no host in the file (expected one sshlogin a line, e.g. 4/node01)"
 }
 

@@ -1108,6 +1108,24 @@ E id=X25 "${PLOTS[@]}" what="plot_road_time.py: foreign reference (an estimate)"
   -- "$PY" "$SCRIPTS/plot_road_time.py" h/r_foreign/$ID.h5 $EST -o out/plots/x.png
 E id=X26 "${PLOTS[@]}" what="plot_road_psd.py --corner XX" prefix="plot_road_psd: " file=- place=--corner value="invalid choice: 'XX'" \
   -- "$PY" "$SCRIPTS/plot_road_psd.py" $REF $EST --corner XX -o out/plots/x.png
+# remote mode (docs/sweeps.md, "Remote mode"): checked with the options, before anything is written
+printf '2/node01\n' >in/nodes.txt
+sw X41
+E id=X41 what="sweep_noise.sh --remote with an absolute --results" file="'$A/out/X41'" place=--results value="relative to the repository root" out=out/X41 \
+  -- "$SCRIPTS/sweep_noise.sh" "${SW[@]}" --remote "$A/in/nodes.txt"
+sw X42
+E id=X42 what="sweep_tuning.sh --ssh without --remote" file=- place=--ssh value="'ssh -p 2222'" out=out/X42 \
+  -- "$SCRIPTS/sweep_tuning.sh" "${SW[@]}" --ssh "ssh -p 2222"
+E id=X43 what="sweep_noise.sh --remote missing" file="$A/in/no_such_nodes.txt" place=--remote value=missing \
+  -- "$SCRIPTS/sweep_noise.sh" --remote "$A/in/no_such_nodes.txt"
+printf '# no host yet\n\n' >in/nodes_empty.txt
+E id=X44 what="sweep_perturbation.sh --remote: a file without a host" file="$A/in/nodes_empty.txt" place=--remote value="no host" \
+  -- "$SCRIPTS/sweep_perturbation.sh" --remote "$A/in/nodes_empty.txt"
+E id=X45 what="sweep_tuning.sh --remote-workdir with '..'" file=- place=--remote-workdir value="got '../x'" \
+  -- "$SCRIPTS/sweep_tuning.sh" --remote "$A/in/nodes.txt" --remote-workdir ../x
+sw X46
+E id=X46 what="sweep_noise.sh --remote-workdir without --remote" file=- place=--remote-workdir value="'/scratch/x'" out=out/X46 \
+  -- "$SCRIPTS/sweep_noise.sh" "${SW[@]}" --remote-workdir /scratch/x
 
 # --- 13. sensor logs (ekf-run --log / --stream, mbsim export-log) ------------------------------
 # Good logs of the 1-run dataset in the three containers (mbsim export-log), then broken copies:

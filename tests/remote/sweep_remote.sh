@@ -73,7 +73,7 @@ awk -F'\t' '{ n = split($1, w, " "); out = ""; for (i = 1; i < n; ++i) if (w[i] 
 rm -rf results
 
 # --- noise sweep: killed part-way on one host, resumed on two ------------------------------------
-note "remote noise sweep on one host, killed after two jobs"
+note "remote noise sweep on one host, killed after two jobs (at ${SECONDS} s)"
 JOBLOG=$CO/results/sweeps/noise/joblog
 setsid scripts/sweep_noise.sh --remote one_host.txt --ssh "$SSH" 2>"$TMP/killed.log" &
 pid=$!
@@ -98,7 +98,7 @@ for f in data/reference/flat_v5.0.h5 models/reduced.yaml models/tuning.yaml conf
 done
 [[ ! -e $HOSTS/hostA/data && ! -e $HOSTS/hostA/results ]] || fail "files outside the work folder on hostA"
 
-note "resumed on two hosts"
+note "resumed on two hosts (at ${SECONDS} s)"
 scripts/sweep_noise.sh --remote two_hosts.txt --ssh "$SSH" 2>"$TMP/resume.log" || fail "the resumed sweep failed:"$'\n'"$(cat "$TMP/resume.log")"
 grep -q "6 jobs ($n_at_kill already finished) on the hosts of two_hosts.txt" "$TMP/resume.log" \
   || fail "the resume did not count the $n_at_kill finished jobs:"$'\n'"$(cat "$TMP/resume.log")"
@@ -116,7 +116,7 @@ done
 ls "$HOSTS"/host*/ridesense-sweeps >/dev/null 2>&1 && fail "work folders left on the hosts: $(ls -d "$HOSTS"/host*/ridesense-sweeps/*)"
 
 # --- perturbation sweep: per-job transfer, two returns, one return lost ---------------------------
-note "remote perturbation sweep, the estimates of job 2 lost on the way back"
+note "remote perturbation sweep, the estimates of job 2 lost on the way back (at ${SECONDS} s)"
 JOBLOG=$CO/results/sweeps/perturbation/joblog
 if FAKE_SSH_FAIL_RETURN=./p2 scripts/sweep_perturbation.sh --sets 2 --remote two_hosts.txt --ssh "$SSH" 2>"$TMP/lost.log"; then
   fail "a sweep whose results did not come back exited 0"
@@ -131,4 +131,4 @@ grep -q "2 jobs (1 already finished)" "$TMP/rerun.log" || fail "the rerun did no
 same_tree "$CO/results/perturbation" "$LOCAL/results/perturbation" "perturbation sweep"
 same_tree "$CO/models/perturbed" "$LOCAL/models/perturbed" "perturbed models"
 ls "$HOSTS"/host*/ridesense-sweeps >/dev/null 2>&1 && fail "work folders left on the hosts: $(ls -d "$HOSTS"/host*/ridesense-sweeps/*)"
-echo "PASS: $TEST_NAME"
+echo "PASS: $TEST_NAME (${SECONDS} s)"

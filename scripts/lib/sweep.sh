@@ -36,6 +36,7 @@ rs_sweep_input_files=()
 rs_sweep_job_files=()  # one entry a job: a tab before each of its transfers, then its returns
 rs_sweep_n_transfer=0  # files to transfer of every job
 rs_sweep_n_return=0    # files to return of every job
+rs_sweep_returns_missing=0  # set by rs_sweep_run_remote: a finished job's results did not come back
 
 rs_sweep_usage() {
   cat <<EOF
@@ -253,6 +254,10 @@ rs_sweep_run() {
     rs_log "${tag}" "the other jobs finished; rerun with --retry-failed after fixing the cause"
     return 1
   fi
+  if ((rs_sweep_returns_missing)); then
+    rs_log "${tag}" "the results of some jobs did not come back (above); run the same command again"
+    return 1
+  fi
   ((status == 0)) || { rs_log "${tag}" "GNU parallel exited with ${status}"; return 1; }
   rs_log "${tag}" "all ${total} jobs finished"
   return 0
@@ -267,9 +272,9 @@ rs_sweep_run() {
 # with rsync -rLDzR (-L: a symlinked input arrives as the file or folder it points to). The job
 # runs as in local mode, `bash -c <job> > logs/<n>.log 2>&1`, in the work folder. The joblog and
 # --resume are local, as in local mode; a job the joblog calls finished whose results did not
-# come back is dropped from the joblog (so a rerun runs it again) and the sweep fails. At the end
-# (unless interrupted) the work folders are removed from every host. Returns parallel's status,
-# or 1 if results are missing.
+# come back is dropped from the joblog (so a rerun runs it again) and rs_sweep_returns_missing is
+# set. At the end (unless interrupted) the work folders are removed from every host. Nothing is
+# copied if no job is left to run. Returns parallel's status (0 if nothing ran).
 rs_sweep_run_remote() {
   local tag="$1" name="$2" joblog="$3" resume_option="$4"
   local dir="${rs_sweep_results}/sweeps/${name}"
@@ -285,11 +290,22 @@ rs_sweep_run_remote() {
   for ((k = 0; k < rs_sweep_n_transfer; ++k)); do args+=(--transferfile "{$((column++))}"); done
   for ((k = 0; k < rs_sweep_n_return; ++k)); do args+=(--return "{$((column++))}"); done
   args+=(--return "${logs}/{#}.log")
+  # Nothing to run (every job in the joblog; with --retry-failed, every one finished): no copying,
+  # only the removal of a work folder an interrupted run left.
+  local total skipped
+  total="$(grep -c . "${remote_tsv}")"
+  if [[ "${resume_option}" == --resume-failed ]]; then
+    skipped="$(rs_sweep_finished "${joblog}")"
+  else
+    skipped="$(rs_sweep_logged "${joblog}")"
+  fi
   local q_logs status=0
   q_logs="$(printf '%q' "${logs}")"
-  rs_log "${tag}" "work folder ${workdir} on each host; inputs copied there once: ${rs_sweep_input_files[*]}"
-  parallel "${args[@]}" "mkdir -p ${q_logs} && bash -c {1} > ${q_logs}/{#}.log 2>&1" :::: "${remote_tsv}" || status=$?
-  rs_sweep_check_returns "${tag}" "${joblog}" "${remote_tsv}" || status=1
+  if ((skipped < total)); then
+    rs_log "${tag}" "work folder ${workdir} on each host; inputs copied there once: ${rs_sweep_input_files[*]}"
+    parallel "${args[@]}" "mkdir -p ${q_logs} && bash -c {1} > ${q_logs}/{#}.log 2>&1" :::: "${remote_tsv}" || status=$?
+    rs_sweep_check_returns "${tag}" "${joblog}" "${remote_tsv}" || rs_sweep_returns_missing=1
+  fi
   # The work folders: removed on every host (a host that cannot be reached keeps its folder).
   local q_workdir
   q_workdir="$(printf '%q' "${workdir}")"
@@ -337,6 +353,12 @@ rs_sweep_check_returns() {
 rs_sweep_finished() {
   [[ -f "$1" ]] || { echo 0; return; }
   awk -F'\t' 'NR > 1 { last[$1] = $7 } END { n = 0; for (s in last) if (last[s] == 0) ++n; print n }' "$1"
+}
+
+# rs_sweep_logged <joblog>: number of jobs the joblog has an entry for (what --resume skips).
+rs_sweep_logged() {
+  [[ -f "$1" ]] || { echo 0; return; }
+  awk -F'\t' 'NR > 1 && !($1 in seen) { seen[$1] = 1; ++n } END { print n + 0 }' "$1"
 }
 
 # rs_sweep_failed <joblog>: "<seq> <exit> <command>" for each job whose last entry failed.

@@ -9,7 +9,7 @@
 #     executable as a file, though the checkout's build/apps is a symlink), and its rerun on two
 #     hosts skips the jobs the joblog had recorded as finished (--resume) and finishes the rest;
 #   - the estimate files and logs come back, byte for byte the local sweep's files, and the work
-#     folders are removed from the hosts at the end;
+#     folders are removed from the hosts at the end; a rerun with nothing left copies nothing;
 #   - a perturbation sweep (a file transferred per job, two results returned per job) whose
 #     results of one job fail to come back fails naming that job, which its rerun then runs (and
 #     only it); its models and estimates equal the local sweep's.
@@ -114,6 +114,12 @@ for n in 1 2 3 4 5 6; do
     || fail "log of job $n did not come back: $(cat "$CO/results/sweeps/noise/logs/$n.log" 2>&1)"
 done
 ls "$HOSTS"/host*/ridesense-sweeps >/dev/null 2>&1 && fail "work folders left on the hosts: $(ls -d "$HOSTS"/host*/ridesense-sweeps/*)"
+# Once more: nothing left to run, so nothing is copied (no rsync to or from a host).
+cat "$HOSTS"/host*.calls >"$TMP/calls_before"
+scripts/sweep_noise.sh --remote two_hosts.txt --ssh "$SSH" 2>"$TMP/again.log" || fail "the rerun of a finished sweep failed:"$'\n'"$(cat "$TMP/again.log")"
+grep -q "6 jobs (6 already finished)" "$TMP/again.log" || fail "the rerun did not see the finished jobs:"$'\n'"$(cat "$TMP/again.log")"
+cat "$HOSTS"/host*.calls | grep -c "rsync --server" >"$TMP/n_after" || true
+[[ $(cat "$TMP/n_after") == "$(grep -c "rsync --server" "$TMP/calls_before")" ]] || fail "the rerun of a finished sweep copied files"
 
 # --- perturbation sweep: per-job transfer, two returns, one return lost ---------------------------
 note "remote perturbation sweep, the estimates of job 2 lost on the way back (at ${SECONDS} s)"

@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,6 +15,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
+#include <set>
 #include <system_error>
 
 #include "fileio/hdf5_detail.h"
@@ -194,6 +197,48 @@ std::size_t remove_stale_temp_files(const std::string& final_path) {
   if (final_path.empty()) return 0;
   detail::ApiLock lock;
   return detail::remove_stale_temps_locked(final_path);
+}
+
+void sync_committed_files(const std::vector<std::string>& final_paths) {
+  namespace fs = std::filesystem;
+  // The distinct folders of the files that still exist: the renames live in them.
+  std::set<std::string> folders;
+  std::vector<std::string> files;
+  for (const std::string& path : final_paths) {
+    std::error_code ec;
+    if (path.empty() || !fs::is_regular_file(path, ec)) continue;
+    files.push_back(path);
+    const fs::path parent = fs::path(path).parent_path();
+    folders.insert(parent.empty() ? "." : parent.string());
+  }
+#ifdef __linux__
+  // One syncfs per filesystem: it writes back every dirty page and the journal once, where an
+  // fsync per file waits for a journal commit each (docs/hdf5.md, "Durability").
+  std::map<dev_t, std::string> filesystems;  // device -> one folder on it
+  for (const std::string& folder : folders) {
+    struct stat st {};
+    if (::stat(folder.c_str(), &st) != 0) {
+      detail::fail(folder, "", "cannot stat the folder to sync it: " + std::string(std::strerror(errno)));
+    }
+    filesystems.emplace(st.st_dev, folder);
+  }
+  for (const auto& entry : filesystems) {
+    const std::string& folder = entry.second;
+    const int fd = ::open(folder.c_str(), O_DIRECTORY | O_RDONLY | O_CLOEXEC);
+    if (fd < 0) {
+      detail::fail(folder, "", "cannot open the folder to sync it: " + std::string(std::strerror(errno)));
+    }
+    const int status = ::syncfs(fd);
+    const int sync_errno = errno;
+    ::close(fd);
+    if (status != 0) {
+      detail::fail(folder, "", "syncfs failed: " + std::string(std::strerror(sync_errno)));
+    }
+  }
+#else
+  for (const std::string& file : files) detail::sync_path(file, /*is_folder=*/false, file);
+  for (const std::string& folder : folders) detail::sync_path(folder, /*is_folder=*/true, folder);
+#endif
 }
 
 }  // namespace ridesense::io

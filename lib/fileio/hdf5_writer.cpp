@@ -410,10 +410,14 @@ void Hdf5Writer::write_table(const std::string& path, std::size_t rows, std::siz
   Handle dcpl = make_plist(H5P_DATASET_CREATE, where);
   // No modification times in object headers: the same content gives the same bytes.
   check(H5Pset_obj_track_times(dcpl.get(), 0), where, "cannot switch off time tracking");
-  if (rows > 0) {
+  // rows * cols fits (checked above); compared in values so that * sizeof(double) cannot overflow.
+  const bool contiguous = rows * cols <= s.options.contiguous_max_bytes / sizeof(double);
+  if (rows > 0 && !contiguous) {
     // Chunks of whole rows (a chunk may not exceed a fixed dimension, hence rows > 0 only),
     // about chunk_bytes each and split evenly: HDF5 stores the last chunk whole even when it is
-    // mostly past the end (5000 rows in 819-row chunks would waste 15 % of the file).
+    // mostly past the end (5000 rows in 819-row chunks would waste 15 % of the file). Whole rows,
+    // not columns: with shuffle the row-interleaved signals compress 4 % of the raw size better
+    // than per-column chunks (docs/hdf5.md), and every reader reads all times of a table.
     const std::size_t row_bytes = cols * sizeof(double);
     const std::size_t target_rows = std::max<std::size_t>(1, s.options.chunk_bytes / row_bytes);
     const std::size_t chunk_count = (rows + target_rows - 1) / target_rows;

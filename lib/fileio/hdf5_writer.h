@@ -15,21 +15,29 @@
 
 namespace ridesense::io {
 
-/// How Hdf5Writer stores tables. Defaults measured in docs/hdf5.md.
+/// How Hdf5Writer stores tables. Defaults measured in docs/hdf5.md ("Compression, chunks and
+/// checksums").
 struct Hdf5WriteOptions {
   /// zlib deflate level of table datasets, 0 = no compression, 1..9. Applied only where the
-  /// library has the deflate filter (Debian's has). Off by default: on simulation signals level 1
-  /// saves only 15-25 % of the size and makes writing about 20x slower (docs/hdf5.md).
-  int deflate_level = 0;
-  /// Byte-shuffle filter before deflate (only with deflate_level > 0; saves another 10 %).
+  /// library has the deflate filter (Debian's has; h5py reads it without plugins). Level 1 by
+  /// default: with shuffle it stores estimate files in 75-80 % and reference files in 60-62 % of
+  /// their raw size; higher levels save under 1 % more and write slower (docs/hdf5.md).
+  int deflate_level = 1;
+  /// Byte-shuffle filter before deflate (only with deflate_level > 0): groups the bytes of equal
+  /// significance, so that the exponents and leading mantissa bytes of float64 compress.
   bool shuffle = true;
   /// Fletcher-32 checksum of every chunk of a table: a damaged chunk makes reading fail instead of
   /// returning wrong numbers (h5py and all HDF5 tools verify it transparently).
   bool checksum = true;
-  /// Target size of one chunk of a table [bytes]; a chunk holds whole rows.
+  /// Target size of one chunk of a table [bytes] before compression; a chunk holds whole rows
+  /// (all columns of consecutive samples).
   std::size_t chunk_bytes = 256 * 1024;
+  /// A table of at most this many bytes of values [bytes] is stored contiguous, without filters
+  /// or checksum: a chunked dataset costs about 2 KiB of index, more than deflate saves there.
+  std::size_t contiguous_max_bytes = 8 * 1024;
   /// fsync the file (and its folder after the rename) in commit(), so that a committed file
-  /// survives a power loss, not only a crash of the process.
+  /// survives a power loss, not only a crash of the process. A batch of files written with it
+  /// off is made durable at once by sync_committed_files() (docs/hdf5.md, "Durability").
   bool sync_to_disk = true;
 
   /// Throws std::invalid_argument naming the bad option.
@@ -92,7 +100,8 @@ class Hdf5Writer {
   /// `row_major` (rows * cols values, row r at row_major + r * cols; may be null if that is 0).
   /// Attributes: "columns" (string array, size cols, unique non-empty names), "units" (string
   /// array, size cols) and, when all units are equal, "unit" (string). cols >= 1; rows may be 0.
-  /// Chunked (whole rows) with shuffle + deflate as set in the options.
+  /// Chunked (whole rows, about options.chunk_bytes each) with shuffle + deflate + Fletcher-32 as
+  /// set in the options; tables of at most options.contiguous_max_bytes contiguous, unfiltered.
   void write_table(const std::string& path, std::size_t rows, std::size_t cols,
                    const double* row_major, const std::vector<std::string>& columns,
                    const std::vector<std::string>& units);
@@ -127,5 +136,13 @@ class Hdf5Writer {
 /// leftovers of a killed run. Returns how many files were removed; never throws. Assumes the
 /// writers of a folder run on this machine, in this pid namespace (docs/hdf5.md).
 std::size_t remove_stale_temp_files(const std::string& final_path);
+
+/// Makes committed files durable at once: the files at `final_paths` (committed by writers with
+/// options.sync_to_disk = false) and their folders (the renames) reach the disk before this
+/// returns. On Linux one syncfs(2) per filesystem they are on; elsewhere an fsync of each file
+/// and each distinct folder. Paths that do not exist are skipped (a file that another process
+/// replaced meanwhile is that process's to sync). Throws Hdf5Error naming the file or folder if
+/// a sync fails (e.g. a write-back error of the disk). Docs: docs/hdf5.md, "Durability".
+void sync_committed_files(const std::vector<std::string>& final_paths);
 
 }  // namespace ridesense::io

@@ -12,13 +12,15 @@ using estimation::Component;
 void write_estimate_file(const std::string& path, const estimation::FilterOutput& out,
                          const estimation::MeasurementSet& set, const EstimateProvenance& provenance,
                          bool states_only, const estimation::SmootherOutput* smoothed,
-                         const std::string& smoother) {
+                         const std::string& smoother, EstimateFileSync sync) {
   if (!out.ok) throw std::runtime_error(path + ": the filter stopped (" + out.error + "); not written as complete");
   if (smoothed && !smoothed->ok)
     throw std::runtime_error(path + ": the smoother stopped (" + smoothed->error + "); not written as complete");
   if (smoothed && (smoother.empty() || smoother == "none"))
     throw std::invalid_argument(path + ": smoothed states without a smoother's name");
-  Hdf5Writer w(path);
+  Hdf5WriteOptions file_options;
+  file_options.sync_to_disk = sync == EstimateFileSync::kEachFile;
+  Hdf5Writer w(path, file_options);
   w.set_format(kEstimateFormat, kEstimateFormatVersion);
   w.set_attribute("/", "scenario_id", provenance.scenario_id);
   w.set_attribute("/", "estimator", provenance.estimator);

@@ -40,6 +40,15 @@ struct EstimateProvenance {
 inline constexpr const char* kEstimateFormat = "ridesense-estimate";
 inline constexpr int kEstimateFormatVersion = 2;
 
+/// Who makes an estimate file durable (docs/hdf5.md, "Durability"): write_estimate_file itself
+/// (an fsync of the file and its folder before it returns), or the caller, once for a whole batch
+/// (io::sync_committed_files, fileio/hdf5_writer.h, after the last file: ekf-run does so). Either
+/// way the file is written to a temporary name and renamed when complete.
+enum class EstimateFileSync {
+  kEachFile,    ///< fsync in write_estimate_file (a lone file)
+  kCallerSyncs  ///< no fsync here; the caller syncs the batch before it reports success
+};
+
 /// Writes an estimate file (temp + rename, status last): /estimate/{time,state,variance},
 /// /innovation/{time,innovation,variance,nis}, root attributes from `provenance`. With
 /// `states_only` only /estimate/{time,state} (half the size; for sweeps, where only the errors
@@ -48,11 +57,13 @@ inline constexpr int kEstimateFormatVersion = 2;
 /// one state (and, unless states_only, one variance) per time (else std::invalid_argument);
 /// io::Hdf5Error if writing fails. With `smoothed` (the run of smoother `smoother`, "rts"), also
 /// /smoothed/state and, unless states_only, /smoothed/variance; it requires smoothed->ok and one
-/// smoothed state (and variance) per time (std::invalid_argument otherwise).
+/// smoothed state (and variance) per time (std::invalid_argument otherwise). Tables are stored
+/// with shuffle + deflate (fileio/hdf5_writer.h defaults); the same content gives the same bytes.
 void write_estimate_file(const std::string& path, const estimation::FilterOutput& out,
                          const estimation::MeasurementSet& set, const EstimateProvenance& provenance,
                          bool states_only = false, const estimation::SmootherOutput* smoothed = nullptr,
-                         const std::string& smoother = "rts");
+                         const std::string& smoother = "rts",
+                         EstimateFileSync sync = EstimateFileSync::kEachFile);
 
 /// An estimate file read back: the provenance and the estimated states (eq. 53) at 1 kHz.
 struct EstimateFile {

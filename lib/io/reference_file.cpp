@@ -256,6 +256,7 @@ ReferenceFile read_reference_file(const std::string& path) {
   ReferenceFile f;
   f.path = path;
   f.scenario_id = r.string_attribute("/", "scenario_id");
+  f.input_fingerprint = r.string_attribute("/", "input_fingerprint");
   f.seed = r.uint_attribute("/", "seed");
   f.scenario.id = f.scenario_id;
   f.scenario.speed = r.double_attribute("/", "speed_mps");

@@ -64,6 +64,7 @@ std::optional<std::string> existing_reference_fingerprint(const std::string& pat
 /// A reference file read back, shapes checked.
 struct ReferenceFile {
   std::string path, scenario_id;
+  std::string input_fingerprint;  ///< root attribute input_fingerprint (existing_reference_fingerprint())
   std::uint64_t seed = 0;
   vehicle::Scenario scenario;  ///< the run's fields, from the root attributes
   double wheelbase = 0;        ///< [m] used for the rear axle's road delay

@@ -109,14 +109,16 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
     estimators.push_back(found);
   }
   // Bad inputs and an unwritable output folder are found before any filtering (G3). A file
-  // whose fingerprint cannot be read is read in full, which throws the precise reason.
-  // The fingerprints are kept: each run records its reference's in the estimate file.
-  std::vector<std::string> fingerprints;
-  fingerprints.reserve(options.inputs.size());
-  for (const std::string& path : options.inputs) {
-    std::optional<std::string> fingerprint = io::existing_reference_fingerprint(path);
-    if (!fingerprint) (void)io::read_reference_file(path);
-    fingerprints.push_back(fingerprint.value_or(""));
+  // whose fingerprint cannot be read is read in full, which throws the precise reason. A single
+  // input is read in full here and filtered from memory, so that it is opened once; of several,
+  // only the root attributes are read here (holding them all would cost 3 MB each), the tables
+  // by the worker. Each run records the fingerprint of the file it read.
+  std::optional<io::ReferenceFile> single_input;
+  if (options.inputs.size() == 1) {
+    single_input = io::read_reference_file(options.inputs.front());
+  } else {
+    for (const std::string& path : options.inputs)
+      if (!io::existing_reference_fingerprint(path)) (void)io::read_reference_file(path);
   }
   if (options.write_files)
     for (const auto* e : estimators)
@@ -131,6 +133,9 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
   // would fail the same way (docs/bad_inputs.md, W33).
   std::exception_ptr write_error;
   std::atomic<bool> stop{false};
+  // The estimate files written, made durable together at the end (io::sync_committed_files): one
+  // syncfs for the batch instead of an fsync per file (docs/hdf5.md, "Durability").
+  std::vector<std::string> written;
   auto worker = [&]() {
     estimation::FilterOutput out;  // reused run after run: its memory is touched once
     estimation::FilterCheckpoints checkpoints;  // the same, with the smoother
@@ -138,9 +143,9 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
     for (std::size_t f = next++; f < options.inputs.size() && !stop; f = next++) {
       const std::string& path = options.inputs[f];
       try {
-        const io::ReferenceFile ref = io::read_reference_file(path);
+        const io::ReferenceFile ref = single_input ? std::move(*single_input) : io::read_reference_file(path);
         const estimation::TruthRun truth = truth_states(ref);
-        const std::string& fingerprint = fingerprints[f];
+        const std::string& fingerprint = ref.input_fingerprint;
         for (std::size_t e = 0; e < estimators.size(); ++e) {
           EstimatorRun& run = summary.runs[f * estimators.size() + e];
           run.id = ref.scenario_id;
@@ -222,8 +227,11 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
             try {
               write_output([&] {
                 write_estimate_file(run.path, out, settings.measurements, provenance, options.states_only,
-                                    smooth ? &smoothed : nullptr, options.smoother);
+                                    smooth ? &smoothed : nullptr, options.smoother,
+                                    io::EstimateFileSync::kCallerSyncs);
               });
+              std::lock_guard<std::mutex> lock(mutex);
+              written.push_back(run.path);
             } catch (const OutputWriteError&) {
               std::lock_guard<std::mutex> lock(mutex);
               if (!write_error) write_error = std::current_exception();
@@ -257,6 +265,13 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
   worker();
   for (auto& t : pool) t.join();
   if (progress && options.show_progress) *progress << "\n";
+  // Before any result is reported (and before a write error is): the files written so far are
+  // complete, and a sweep's job counts as done only once they are on the disk.
+  try {
+    write_output([&] { io::sync_committed_files(written); });
+  } catch (const OutputWriteError&) {
+    if (!write_error) write_error = std::current_exception();
+  }
   if (write_error) std::rethrow_exception(write_error);
   summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;

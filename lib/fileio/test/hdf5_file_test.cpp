@@ -4,6 +4,8 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -550,14 +552,17 @@ TEST_F(Hdf5FileTest, H5pyReadsTablesAsRowsBySignals) {
     GTEST_SKIP() << "no /usr/bin/python3 with h5py";
   }
   const std::string file = path("numpy.h5");
-  write_valid_file(file, 123);
+  write_valid_file(file, 1234);  // 29.6 kB of values: chunked and compressed
   const std::string script = path("check.py");
+  // h5py (Debian's, no plugins) reads shuffle + deflate + Fletcher-32 transparently.
   write_bytes(script,
               "import sys, h5py, numpy as np\n"
               "f = h5py.File(sys.argv[1], 'r')\n"
               "d = f['truth/z']\n"
-              "assert d.shape == (123, 3), d.shape\n"
+              "assert d.shape == (1234, 3), d.shape\n"
               "assert d.dtype == np.float64, d.dtype\n"
+              "assert d.compression == 'gzip' and d.shuffle and d.fletcher32, d.compression\n"
+              "assert d.chunks[1] == 3, d.chunks\n"
               "cols = [c.decode() if isinstance(c, bytes) else c for c in d.attrs['columns']]\n"
               "assert cols == ['time', 'z_CG', 'phi'], cols\n"
               "units = [u.decode() if isinstance(u, bytes) else u for u in d.attrs['units']]\n"
@@ -572,6 +577,147 @@ TEST_F(Hdf5FileTest, H5pyReadsTablesAsRowsBySignals) {
   const std::string command =
       std::string(python) + " " + script + " " + file + " >" + log + " 2>&1";
   EXPECT_EQ(std::system(command.c_str()), 0) << file_bytes(log);
+}
+
+// The dataset creation properties of a table, read back through the C API.
+struct StoredLayout {
+  H5D_layout_t layout = H5D_LAYOUT_ERROR;
+  std::vector<hsize_t> chunk;            // empty unless chunked
+  std::vector<H5Z_filter_t> filters;     // in pipeline order
+  std::vector<unsigned> deflate_values;  // cd_values of the deflate filter
+  hsize_t storage_bytes = 0;
+};
+
+StoredLayout stored_layout(const std::string& file_path, const std::string& dataset_path) {
+  StoredLayout out;
+  const hid_t file = H5Fopen(file_path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_GE(file, 0);
+  const hid_t dataset = H5Dopen2(file, dataset_path.c_str(), H5P_DEFAULT);
+  EXPECT_GE(dataset, 0);
+  const hid_t dcpl = H5Dget_create_plist(dataset);
+  out.layout = H5Pget_layout(dcpl);
+  if (out.layout == H5D_CHUNKED) {
+    hsize_t dims[2] = {0, 0};
+    const int rank = H5Pget_chunk(dcpl, 2, dims);
+    out.chunk.assign(dims, dims + std::max(rank, 0));
+  }
+  for (int i = 0; i < H5Pget_nfilters(dcpl); ++i) {
+    unsigned flags = 0, values[8] = {};
+    std::size_t count = 8;
+    char name[64];
+    const H5Z_filter_t id = H5Pget_filter2(dcpl, static_cast<unsigned>(i), &flags, &count, values,
+                                           sizeof name, name, nullptr);
+    out.filters.push_back(id);
+    if (id == H5Z_FILTER_DEFLATE) out.deflate_values.assign(values, values + count);
+  }
+  out.storage_bytes = H5Dget_storage_size(dataset);
+  H5Pclose(dcpl);
+  H5Dclose(dataset);
+  H5Fclose(file);
+  return out;
+}
+
+TEST_F(Hdf5FileTest, TablesAreChunkedInWholeRowsWithShuffleDeflateAndChecksum) {
+  const std::string file = path("compressed.h5");
+  const std::size_t rows = 20000;  // 480 kB of values: two chunks of 256 KiB at most
+  write_valid_file(file, rows);
+  const StoredLayout z = stored_layout(file, "/truth/z");
+  EXPECT_EQ(z.layout, H5D_CHUNKED);
+  ASSERT_EQ(z.chunk.size(), 2u);
+  EXPECT_EQ(z.chunk[1], 3u) << "a chunk holds whole rows";
+  EXPECT_EQ(z.chunk[0], 10000u) << "20000 rows split evenly into two chunks";
+  EXPECT_LE(z.chunk[0] * z.chunk[1] * sizeof(double), Hdf5WriteOptions{}.chunk_bytes);
+  // Shuffle before deflate, the checksum last (over the stored bytes).
+  EXPECT_EQ(z.filters,
+            (std::vector<H5Z_filter_t>{H5Z_FILTER_SHUFFLE, H5Z_FILTER_DEFLATE, H5Z_FILTER_FLETCHER32}));
+  ASSERT_FALSE(z.deflate_values.empty());
+  EXPECT_EQ(z.deflate_values[0], static_cast<unsigned>(Hdf5WriteOptions{}.deflate_level));
+  EXPECT_EQ(Hdf5WriteOptions{}.deflate_level, 1);
+  // The smooth columns compress: stored in less than the raw bytes.
+  EXPECT_LT(z.storage_bytes, rows * 3 * sizeof(double) * 9 / 10);
+  // And the values come back bit for bit.
+  const Table back = Hdf5Reader(file).read_table("/truth/z", 3, rows);
+  const Table table = sample_table(rows);
+  ASSERT_EQ(back.data.size(), table.data.size());
+  for (std::size_t i = 0; i < table.data.size(); ++i) {
+    ASSERT_TRUE(same_bits(back.data[i], table.data[i])) << "value " << i;
+  }
+}
+
+TEST_F(Hdf5FileTest, SmallTablesAreContiguousAndUnfiltered) {
+  const std::string file = path("small.h5");
+  const Hdf5WriteOptions defaults;
+  const std::size_t small_rows = defaults.contiguous_max_bytes / (3 * sizeof(double));
+  {
+    Hdf5Writer out(file);
+    out.set_format(kFormat, kVersion);
+    out.write_table("/small", sample_table(small_rows));
+    out.write_table("/just_over", sample_table(small_rows + 1));
+    out.commit();
+  }
+  const StoredLayout small = stored_layout(file, "/small");
+  EXPECT_EQ(small.layout, H5D_CONTIGUOUS);
+  EXPECT_TRUE(small.filters.empty());
+  EXPECT_EQ(stored_layout(file, "/just_over").layout, H5D_CHUNKED);
+  EXPECT_EQ(Hdf5Reader(file).read_table("/small").data, sample_table(small_rows).data);
+}
+
+TEST_F(Hdf5FileTest, UncompressedLayoutOfEarlierFilesIsStillRead) {
+  // deflate_level = 0 writes what every file before compression was: chunked, Fletcher-32 only.
+  const std::string file = path("old_layout.h5");
+  Hdf5WriteOptions old_layout;
+  old_layout.deflate_level = 0;
+  const Table table = sample_table(5000);
+  {
+    Hdf5Writer out(file, old_layout);
+    out.set_format(kFormat, kVersion);
+    out.write_table("/truth/z", table);
+    out.commit();
+  }
+  const StoredLayout z = stored_layout(file, "/truth/z");
+  EXPECT_EQ(z.layout, H5D_CHUNKED);
+  EXPECT_EQ(z.filters, (std::vector<H5Z_filter_t>{H5Z_FILTER_FLETCHER32}));
+  // Every byte stored as is, plus the 4-byte checksum of its one chunk (120 kB < 256 KiB).
+  EXPECT_EQ(z.storage_bytes, table.data.size() * sizeof(double) + 4);
+  const Table back = Hdf5Reader(file).read_table("/truth/z", 3, 5000);
+  for (std::size_t i = 0; i < table.data.size(); ++i) {
+    ASSERT_TRUE(same_bits(back.data[i], table.data[i])) << "value " << i;
+  }
+}
+
+TEST_F(Hdf5FileTest, CompressedFilesOfTheSameContentAreByteIdentical) {
+  // Two writes of one path (different temporary names, a second apart) and one elsewhere.
+  const std::string first = path("run.h5"), copy = path("first.h5"), other = path("sub/run.h5");
+  write_valid_file(first, 20000);
+  fs::copy_file(first, copy);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  write_valid_file(first, 20000);
+  write_valid_file(other, 20000);
+  EXPECT_EQ(stored_layout(first, "/truth/z").filters.size(), 3u);
+  EXPECT_EQ(file_bytes(first), file_bytes(copy));
+  EXPECT_EQ(file_bytes(first), file_bytes(other));
+}
+
+TEST_F(Hdf5FileTest, BatchOfUnsyncedFilesIsSyncedAtOnce) {
+  Hdf5WriteOptions unsynced;
+  unsynced.sync_to_disk = false;
+  std::vector<std::string> files;
+  for (const char* name : {"a/run1.h5", "a/run2.h5", "b/run1.h5"}) {
+    files.push_back(path(name));
+    Hdf5Writer out(files.back(), unsynced);
+    out.set_format(kFormat, kVersion);
+    out.write_table("/truth/z", sample_table(2000));
+    out.commit();
+  }
+  files.push_back(path("a/never_written.h5"));  // skipped, not an error
+  EXPECT_NO_THROW(sync_committed_files(files));
+  EXPECT_NO_THROW(sync_committed_files({}));
+  for (std::size_t k = 0; k < 3; ++k) {
+    const Hdf5Reader in(files[k]);
+    in.require_format(kFormat, kVersion);
+    EXPECT_EQ(in.read_table("/truth/z", 3, 2000).data, sample_table(2000).data);
+  }
+  EXPECT_EQ(temp_files(), std::vector<std::string>{});
 }
 
 TEST(Hdf5Library, ThreadSafetyIsReported) {

@@ -4,7 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 
@@ -199,6 +203,36 @@ TEST_F(EstimateFileTest, FewerStatesThanTimesIsAnError) {
   EXPECT_THROW(write_estimate_file(path("short.h5"), out_, set_, provenance_),
                std::invalid_argument);
   EXPECT_FALSE(fs::exists(path("short.h5")));
+}
+
+TEST_F(EstimateFileTest, CallerSyncedFileIsTheSameFileByteForByte) {
+  // A longer run than the fixture's, so that the state tables are chunked and compressed.
+  for (std::size_t k = kSamples; k < 2000; ++k) {
+    out_.time.push_back(1e-3 * static_cast<double>(k));
+    reduced::StateVec x = out_.state.back(), p = out_.variance.back();
+    for (int j = 0; j < reduced::kStateSize; ++j) {
+      x[j] += 1e-4 * std::sin(1e-2 * static_cast<double>(k * (j + 1)));
+      p[j] *= 0.999;
+    }
+    out_.state.push_back(x);
+    out_.variance.push_back(p);
+  }
+  const std::string each = path("each.h5"), batch = path("batch/run.h5");
+  write_estimate_file(each, out_, set_, provenance_);
+  write_estimate_file(batch, out_, set_, provenance_, false, nullptr, "rts", EstimateFileSync::kCallerSyncs);
+  sync_committed_files({batch});
+  const auto bytes = [](const std::string& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  EXPECT_EQ(bytes(each), bytes(batch));
+  // Compressed: smaller than the raw float64 of its two 30-column tables alone.
+  EXPECT_LT(fs::file_size(each), 2 * out_.time.size() * reduced::kStateSize * sizeof(double));
+  const EstimateFile read = read_estimate_file(batch);
+  ASSERT_EQ(read.state.size(), out_.state.size());
+  for (std::size_t k = 0; k < out_.state.size(); ++k)
+    for (int j = 0; j < reduced::kStateSize; ++j)
+      ASSERT_EQ(std::memcmp(&read.state[k][j], &out_.state[k][j], sizeof(double)), 0) << k << ", " << j;
 }
 
 TEST_F(EstimateFileTest, AFileOfAnotherFormatNamesBothFormats) {

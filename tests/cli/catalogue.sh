@@ -1131,7 +1131,7 @@ cmp -s $LCSV in/l_backwards.csv && fail "test setup: awk did not change $LCSV"
 : >in/l_empty.csv
 head -n 2 $LCSV >in/l_header_only.csv
 head -c 12000 lg/good.mat >in/l_truncated.mat
-head -c 20000 lg/good.h5 >in/l_truncated.h5
+head -c 12000 lg/good.h5 >in/l_truncated.h5
 cp $LCSV in/l_log.txt
 mk in/l_other_vehicle.csv $LCSV -e '1s/^# vehicle: paper_isa_2026$/# vehicle: other_car/'
 # K23: ekf-run without --vehicle falls back to configs/vehicle.yaml of its working folder
@@ -1171,7 +1171,7 @@ E id=K06 what="MATLAB v7.3 log truncated (head -c 12000)" file=in/l_truncated.ma
   -- "${LK[@]}" --log in/l_truncated.mat --out out/K06
 E id=K07 what="MATLAB v7.3 log: accelerometer N x 2 (h5py)" needs=h5py file=in/l_shape.mat: place="accelerometer: wrong shape or class" value="got 101 x 2 double" out=out/K07 \
   -- "${LK[@]}" --log in/l_shape.mat --out out/K07
-E id=K08 what="HDF5 log truncated (head -c 20000)" file=in/l_truncated.h5: place="cannot open" value="eof = 20000" out=out/K08 \
+E id=K08 what="HDF5 log truncated (head -c 12000)" file=in/l_truncated.h5: place="cannot open" value="eof = 12000" out=out/K08 \
   -- "${LK[@]}" --log in/l_truncated.h5 --out out/K08
 E id=K09 what="a reference file given as the log" file=$REF: place='attribute "format"' value='"ridesense-reference", expected "ridesense-log"' out=out/K09 \
   -- "${LK[@]}" --log $REF --out out/K09

@@ -18,6 +18,7 @@
 #include "io/reduced_model_file.h"
 #include "pipeline/comfort_eval.h"
 #include "pipeline/evaluate.h"
+#include "pipeline/parallel_for.h"
 #include "pipeline/report.h"
 #include "pipeline/tables.h"
 
@@ -75,6 +76,12 @@ int main(int argc, char** argv) {
   rep->add_option("--paper", report.paper_path, "the paper's numbers")->capture_default_str();
   rep->add_option("--timing", report.timing_path, "file of '<stage> <seconds>' lines for the timing block");
   rep->add_option("-o,--out", out_dir, "where to write the report")->capture_default_str();
+  report.jobs = pipeline::default_jobs();
+  rep->add_option("-j,--jobs", report.jobs,
+                  "files read and scored in parallel (threads; default: the machine's cores); the report is the "
+                  "same for every value, but for its own time in the timing block")
+      ->capture_default_str()
+      ->check(apps::at_least(1));
 
   std::vector<std::string> estimates;
   std::string reference_dir = "data/reference", group_by = "symmetry", csv_path, runs_csv_path;

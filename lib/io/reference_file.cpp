@@ -250,7 +250,9 @@ std::optional<std::string> existing_reference_fingerprint(const std::string& pat
   }
 }
 
-ReferenceFile read_reference_file(const std::string& path) {
+ReferenceFile read_reference_file(const std::string& path) { return read_reference_file(path, ReferenceParts{}); }
+
+ReferenceFile read_reference_file(const std::string& path, const ReferenceParts& parts) {
   Hdf5Reader r(path);
   r.require_format(kReferenceFormat, kReferenceVersion);
   ReferenceFile f;
@@ -264,12 +266,15 @@ ReferenceFile read_reference_file(const std::string& path) {
   f.scenario.obstacle_time = r.double_attribute("/", "obstacle_time_s");
   f.scenario.duration = r.double_attribute("/", "duration_s");
   f.wheelbase = r.double_attribute("/", "wheelbase_m");
-  const LoadedVehicle stored_vehicle =
-      load_vehicle_from_string(r.read_text("/config/vehicle_yaml"), path + ":/config/vehicle_yaml");
-  f.gravity = stored_vehicle.parameters.gravity;
-  f.vehicle_name = stored_vehicle.parameters.name;
-  f.sensors = load_sensors_from_string(r.read_text("/config/sensors_yaml"), path + ":/config/sensors_yaml")
-                  .parameters;
+  if (r.has_attribute("/", "input_fingerprint")) f.fingerprint = r.string_attribute("/", "input_fingerprint");
+  if (parts.config) {
+    const LoadedVehicle stored_vehicle =
+        load_vehicle_from_string(r.read_text("/config/vehicle_yaml"), path + ":/config/vehicle_yaml");
+    f.gravity = stored_vehicle.parameters.gravity;
+    f.vehicle_name = stored_vehicle.parameters.name;
+    f.sensors = load_sensors_from_string(r.read_text("/config/sensors_yaml"), path + ":/config/sensors_yaml")
+                    .parameters;
+  }
   f.noise.accelerometer = r.double_attribute("/", "noise_scale_accelerometer");
   f.noise.gyroscope = r.double_attribute("/", "noise_scale_gyroscope");
   f.noise.deflection = r.double_attribute("/", "noise_scale_deflection");
@@ -295,23 +300,32 @@ ReferenceFile read_reference_file(const std::string& path) {
     f.scenario.road_symmetric = r.string_attribute("/", "road_symmetric") == "yes";
     f.scenario.road_fade_in = r.double_attribute("/", "road_fade_in_m");
   }
-  f.truth_time = r.read_table("/truth/time", 1, 0, {"t"});
+  const bool ride = parts.all_truth || parts.ride_truth, rates = parts.all_truth || parts.chassis_rates;
+  if (ride || rates) f.truth_time = r.read_table("/truth/time", 1, 0, {"t"});
   const std::size_t n = f.truth_time.rows;
-  f.z = r.read_table("/truth/z", 7, n, kRideColumns);
-  f.z_dot = r.read_table("/truth/z_dot", 7, n, with_suffix(kRideColumns, "_dot"));
-  f.z_ddot = r.read_table("/truth/z_ddot", 7, n, with_suffix(kRideColumns, "_ddot"));
-  f.strut_length = r.read_table("/truth/strut_length", 4, n, corner_columns("dl"));
-  f.strut_rate = r.read_table("/truth/strut_rate", 4, n, corner_columns("dl_dot"));
-  f.strut_force = r.read_table("/truth/strut_force", 4, n, corner_columns("Fs"));
-  f.contact_height = r.read_table("/truth/contact_height", 4, n, corner_columns("zr"));
-  f.contact_rate = r.read_table("/truth/contact_rate", 4, n, corner_columns("zr_dot"));
-  f.loaded_radius = r.read_table("/truth/loaded_radius", 4, n, corner_columns("rl"));
-  f.tyre_force = r.read_table("/truth/tyre_force", 4, n, corner_columns("Fz"));
-  f.planar = r.read_table("/truth/planar", 6, n);
-  f.wheel_spin = r.read_table("/truth/wheel_spin", 8, n);
-  f.chassis_acceleration = r.read_table("/truth/chassis_acceleration", 3, n);
-  f.constraint_residual = r.read_table("/truth/constraint_residual", 1, n);
-  f.energy = r.read_table("/truth/energy", 1, n);
+  if (ride) f.z = r.read_table("/truth/z", 7, n, kRideColumns);
+  if (rates) {
+    if (!ride) f.z = r.read_table("/truth/z", 7, n, kRideColumns);
+    f.z_dot = r.read_table("/truth/z_dot", 7, n, with_suffix(kRideColumns, "_dot"));
+    f.z_ddot = r.read_table("/truth/z_ddot", 7, n, with_suffix(kRideColumns, "_ddot"));
+  }
+  if (ride) f.strut_length = r.read_table("/truth/strut_length", 4, n, corner_columns("dl"));
+  if (parts.all_truth) {
+    f.strut_rate = r.read_table("/truth/strut_rate", 4, n, corner_columns("dl_dot"));
+    f.strut_force = r.read_table("/truth/strut_force", 4, n, corner_columns("Fs"));
+  }
+  if (ride || rates) f.contact_height = r.read_table("/truth/contact_height", 4, n, corner_columns("zr"));
+  if (parts.all_truth) f.contact_rate = r.read_table("/truth/contact_rate", 4, n, corner_columns("zr_dot"));
+  if (ride) f.loaded_radius = r.read_table("/truth/loaded_radius", 4, n, corner_columns("rl"));
+  if (parts.all_truth) {
+    f.tyre_force = r.read_table("/truth/tyre_force", 4, n, corner_columns("Fz"));
+    f.planar = r.read_table("/truth/planar", 6, n);
+    f.wheel_spin = r.read_table("/truth/wheel_spin", 8, n);
+    f.chassis_acceleration = r.read_table("/truth/chassis_acceleration", 3, n);
+    f.constraint_residual = r.read_table("/truth/constraint_residual", 1, n);
+    f.energy = r.read_table("/truth/energy", 1, n);
+  }
+  if (!parts.sensors) return f;
   f.sensor_time = r.read_table("/sensors/time", 1, 0, {"t"});
   const std::size_t m = f.sensor_time.rows;
   f.accelerometer = r.read_table("/sensors/accelerometer", 3, m);

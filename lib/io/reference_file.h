@@ -78,10 +78,25 @@ struct ReferenceFile {
       deflection_clean;
   std::int64_t contact_losses = 0;
   double wall_time = 0;
+  /// The root attribute input_fingerprint (reference_fingerprint() of its inputs; "" if absent).
+  std::string fingerprint;
+};
+
+/// What read_reference_file reads besides the root attributes (scenario, seed, noise scales,
+/// fingerprint). The tables left out stay empty (0 rows); evaluate reads only what it scores.
+struct ReferenceParts {
+  bool config = true;       ///< /config: gravity, vehicle_name, sensors (parses the stored YAML)
+  bool all_truth = true;    ///< every /truth table; else only the ride tables below
+  bool ride_truth = true;   ///< /truth/{time, z, strut_length, contact_height, loaded_radius}
+  bool chassis_rates = true;  ///< /truth/{z_dot, z_ddot} (with all_truth, always)
+  bool sensors = true;      ///< /sensors/* and the /solver attributes
 };
 
 /// Reads and checks a reference file (format, version, status, every table's shape and
 /// columns). Throws Hdf5Error naming the file and what is wrong.
 ReferenceFile read_reference_file(const std::string& path);
+/// The same for the parts selected (each table read is checked as above; HDF5 decompresses
+/// chunked, compressed datasets transparently).
+ReferenceFile read_reference_file(const std::string& path, const ReferenceParts& parts);
 
 }  // namespace ridesense::io

@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 
 #include "comfort/comfort_metrics.h"
@@ -15,6 +16,7 @@
 #include "io/estimate_file.h"
 #include "io/reference_file.h"
 #include "pipeline/evaluate.h"
+#include "pipeline/parallel_for.h"
 #include "reduced/ride_state.h"
 
 namespace ridesense::pipeline {
@@ -132,15 +134,64 @@ double relative(double estimate, double truth) {
 
 }  // namespace
 
+namespace {
+
+/// The truth's metrics of each reference run, computed once (by the first thread that needs
+/// them; the others wait for that run only). The reference file itself is not kept.
+class TruthCache {
+ public:
+  struct Entry {
+    std::mutex mutex;
+    bool done = false;
+    vehicle::Scenario scenario;
+    std::vector<SeatMetrics> seats;
+    std::array<double, 2> iri{};
+    std::vector<double> series;  ///< keep_series: the first seat's f_z
+  };
+  /// The entry of `id`, computed if it is not yet; throws (and stays to be computed) for a
+  /// reference that cannot be read or is of another vehicle.
+  const Entry& get(const std::string& id, const ComfortOptions& o) {
+    Entry* e = nullptr;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto& slot = entries_[id];
+      if (!slot) slot = std::make_unique<Entry>();
+      e = slot.get();
+    }
+    std::lock_guard<std::mutex> lock(e->mutex);
+    if (e->done) return *e;
+    const std::string ref_path = (std::filesystem::path(o.reference_dir) / (id + ".h5")).string();
+    io::ReferenceParts parts;  // the stored vehicle's name, z, z_dot, z_ddot, contact heights
+    parts.all_truth = parts.ride_truth = parts.sensors = false;
+    const io::ReferenceFile ref = io::read_reference_file(ref_path, parts);
+    if (!o.vehicle_name.empty() && ref.vehicle_name != o.vehicle_name)
+      throw std::invalid_argument(ref_path + ": the run is of vehicle '" + ref.vehicle_name +
+                                  "', the seats are of '" + o.vehicle_name + "' (give its vehicle file with --vehicle)");
+    const Motion t = truth_motion(ref);
+    e->scenario = ref.scenario;
+    e->seats = seat_metrics(t, o, ref_path);
+    e->iri = iri_of(t, ref.scenario.speed, o.iri_spacing);
+    if (o.keep_series) e->series = vertical_series(t, o);
+    e->done = true;
+    return *e;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::unique_ptr<Entry>> entries_;
+};
+
+}  // namespace
+
 std::vector<ComfortRun> evaluate_comfort(const reduced::ReducedModel& model, const ComfortOptions& o) {
   if (o.seats.empty()) throw std::invalid_argument("evaluate comfort: the vehicle file has no seats (add a `seats:` list)");
   if (!o.reference_dir.empty() && !std::filesystem::is_directory(o.reference_dir))
     throw std::invalid_argument(o.reference_dir + ": not a folder of reference files");
-  std::map<std::string, std::unique_ptr<io::ReferenceFile>> refs;
-  std::map<std::string, std::pair<std::vector<SeatMetrics>, std::array<double, 2>>> truth_cache;
-  std::map<std::string, std::vector<double>> truth_series;
-  std::vector<ComfortRun> out;
-  for (const std::string& path : o.estimate_files) {
+  TruthCache truth;
+  // One slot per file (its run and its smoothed run), filled in parallel, joined in file order.
+  std::vector<std::vector<ComfortRun>> slots(o.estimate_files.size());
+  parallel_for_each(o.estimate_files.size(), o.jobs, [&](std::size_t k) {
+    const std::string& path = o.estimate_files[k];
     const io::EstimateFile est = io::read_estimate_file(path);
     ComfortRun base;
     base.id = est.provenance.scenario_id;
@@ -148,23 +199,13 @@ std::vector<ComfortRun> evaluate_comfort(const reduced::ReducedModel& model, con
     for (const vehicle::SeatPoint& s : o.seats) base.seats.push_back(s.name);
     double speed = o.speed;
     if (!o.reference_dir.empty()) {
-      auto& ref = refs[base.id];
-      if (!ref) {
-        const std::string ref_path = (std::filesystem::path(o.reference_dir) / (base.id + ".h5")).string();
-        ref = std::make_unique<io::ReferenceFile>(io::read_reference_file(ref_path));
-        if (!o.vehicle_name.empty() && ref->vehicle_name != o.vehicle_name)
-          throw std::invalid_argument(ref_path + ": the run is of vehicle '" + ref->vehicle_name +
-                                      "', the seats are of '" + o.vehicle_name + "' (give its vehicle file with --vehicle)");
-        const Motion t = truth_motion(*ref);
-        truth_cache[base.id] = {seat_metrics(t, o, ref_path), iri_of(t, ref->scenario.speed, o.iri_spacing)};
-        if (o.keep_series) truth_series[base.id] = vertical_series(t, o);
-      }
-      base.scenario = ref->scenario;
+      const TruthCache::Entry& t = truth.get(base.id, o);
+      base.scenario = t.scenario;
       base.has_truth = true;
-      speed = ref->scenario.speed;
-      base.truth = truth_cache[base.id].first;
-      base.iri_truth = truth_cache[base.id].second;
-      if (o.keep_series) base.f_z_truth = truth_series[base.id];
+      speed = t.scenario.speed;
+      base.truth = t.seats;
+      base.iri_truth = t.iri;
+      if (o.keep_series) base.f_z_truth = t.series;
     } else {
       base.iri_truth = {kNaN, kNaN};
     }
@@ -178,11 +219,14 @@ std::vector<ComfortRun> evaluate_comfort(const reduced::ReducedModel& model, con
         r.time = m.time;
         r.f_z_estimate = vertical_series(m, o);
       }
-      out.push_back(std::move(r));
+      slots[k].push_back(std::move(r));
     };
     add(est.provenance.estimator, est.state);
     if (est.has_smoothed) add(smoothed_estimator(est.provenance.estimator, est.smoother), est.smoothed);
-  }
+  });
+  std::vector<ComfortRun> out;
+  for (auto& slot : slots)
+    for (auto& r : slot) out.push_back(std::move(r));
   return out;
 }
 

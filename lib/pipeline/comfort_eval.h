@@ -58,9 +58,14 @@ struct ComfortOptions {
   double speed = 0.0;                      ///< [m/s] for the IRI without a reference (0: no IRI)
   double iri_spacing = 0.025;              ///< [m]
   bool keep_series = false;                ///< keep the first seat's f_z series (comfort_series_csv)
+  /// Files evaluated in parallel (threads); the result and the error thrown for a bad input (that
+  /// of the first file in the list's order) do not depend on it.
+  int jobs = 1;
 };
 
-/// Every estimate file (and its smoothed states) evaluated. Throws io::Hdf5Error for an
+/// Every estimate file (and its smoothed states) evaluated; each reference run is read once
+/// (its root attributes, /config/vehicle_yaml and /truth/{time, z, z_dot, z_ddot,
+/// contact_height}) and only its truth's metrics are kept. Throws io::Hdf5Error for an
 /// unreadable file, std::invalid_argument for a run too short for the weightings (5 s), a
 /// missing reference or another vehicle than the seats' file (naming the file).
 std::vector<ComfortRun> evaluate_comfort(const reduced::ReducedModel& model, const ComfortOptions& options);

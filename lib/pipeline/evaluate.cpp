@@ -13,6 +13,7 @@
 #include "io/reference_file.h"
 #include "math/demand.h"
 #include "pipeline/generate.h"
+#include "pipeline/parallel_for.h"
 
 namespace ridesense::pipeline {
 namespace {
@@ -166,13 +167,17 @@ std::vector<std::string> ReferenceSet::ids() const {
 }
 
 const ReferenceSet::Run& ReferenceSet::get(const std::string& id) {
+  // One lock for the map and the read: the reads are HDF5's, serialised anyway.
+  std::lock_guard<std::mutex> lock(mutex_);
   auto it = runs_.find(id);
   if (it != runs_.end()) return *it->second;
   const std::string path = reference_path(folder_, id);
-  const io::ReferenceFile ref = io::read_reference_file(path);
+  io::ReferenceParts parts;
+  parts.config = parts.all_truth = parts.chassis_rates = parts.sensors = false;
+  const io::ReferenceFile ref = io::read_reference_file(path, parts);
   auto run = std::make_unique<Run>();
   run->path = path;
-  run->fingerprint = io::existing_reference_fingerprint(path).value_or("");
+  run->fingerprint = ref.fingerprint;
   run->scenario = ref.scenario;
   run->truth = reference_signals(ref);
   return *runs_.emplace(id, std::move(run)).first->second;
@@ -211,9 +216,10 @@ std::string smoothed_estimator(const std::string& estimator, const std::string& 
 
 std::vector<EvaluatedRun> evaluate_estimates(const std::vector<std::string>& files, ReferenceSet& references,
                                              const EvaluateOptions& options) {
-  std::vector<EvaluatedRun> runs;
-  runs.reserve(files.size());
-  for (const auto& path : files) {
+  // One slot per file (its run and its smoothed run), filled in parallel, joined in file order.
+  std::vector<std::vector<EvaluatedRun>> slots(files.size());
+  parallel_for_each(files.size(), options.jobs, [&](std::size_t k) {
+    const std::string& path = files[k];
     const EstimateFile est = read_estimate_file(path);
     const ReferenceSet::Run& ref = references.get(est.provenance.scenario_id);
     if (options.check_fingerprint && est.provenance.reference_fingerprint != ref.fingerprint)
@@ -221,23 +227,28 @@ std::vector<EvaluatedRun> evaluate_estimates(const std::vector<std::string>& fil
                                   est.provenance.reference_fingerprint + "', but " + ref.path +
                                   " has '" + ref.fingerprint +
                                   "' (estimates of another dataset; re-run ekf-run)");
-    runs.push_back(evaluate_one(path, est.provenance.scenario_id, est.provenance.estimator,
-                                ride_signals(est.time, est.state), references));
+    std::vector<EvaluatedRun>& out = slots[k];
+    out.push_back(evaluate_one(path, est.provenance.scenario_id, est.provenance.estimator,
+                               ride_signals(est.time, est.state), references));
     if (est.has_smoothed) {
-      runs.push_back(evaluate_one(path, est.provenance.scenario_id,
-                                  smoothed_estimator(est.provenance.estimator, est.smoother),
-                                  ride_signals(est.time, est.smoothed), references));
-      runs.back().smoother = est.smoother;
+      out.push_back(evaluate_one(path, est.provenance.scenario_id,
+                                 smoothed_estimator(est.provenance.estimator, est.smoother),
+                                 ride_signals(est.time, est.smoothed), references));
+      out.back().smoother = est.smoother;
     }
-  }
+  });
+  std::vector<EvaluatedRun> runs;
+  runs.reserve(files.size());
+  for (auto& slot : slots)
+    for (auto& r : slot) runs.push_back(std::move(r));
   return runs;
 }
 
 std::vector<EvaluatedRun> evaluate_openloop(const std::vector<std::string>& files, ReferenceSet& references,
-                                            const EvaluateOptions& /*options: no check applies yet*/) {
-  std::vector<EvaluatedRun> runs;
-  for (const auto& path : files) {
-    io::OpenLoopFile f = io::read_openloop_file(path);
+                                            const EvaluateOptions& options) {
+  std::vector<EvaluatedRun> runs(files.size());
+  parallel_for_each(files.size(), options.jobs, [&](std::size_t k) {
+    io::OpenLoopFile f = io::read_openloop_file(files[k]);
     RideSignals s;
     s.time = std::move(f.time);
     s.z_cg = std::move(f.z_cg);
@@ -246,8 +257,8 @@ std::vector<EvaluatedRun> evaluate_openloop(const std::vector<std::string>& file
     s.deflection = std::move(f.strut_length);
     s.loaded_radius = std::move(f.loaded_radius);
     s.has_contact_height = false;
-    runs.push_back(evaluate_one(path, f.scenario_id, "openloop", s, references));
-  }
+    runs[k] = evaluate_one(files[k], f.scenario_id, "openloop", s, references);
+  });
   return runs;
 }
 

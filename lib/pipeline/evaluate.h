@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -88,7 +89,9 @@ struct EvaluatedRun {
   const RunComparison& get(bool relative_errors) const { return relative_errors ? relative : errors; }
 };
 
-/// The reference runs of a folder, each read once on first use (not thread-safe).
+/// The reference runs of a folder, each read once on first use (only the root attributes and the
+/// truth tables scored: /truth/{time, z, strut_length, contact_height, loaded_radius}) and kept
+/// (about 0.6 MB per 5 s run). get() may be called from several threads.
 class ReferenceSet {
  public:
   /// Files are <folder>/<scenario id>.h5 (mbsim generate's layout).
@@ -106,6 +109,7 @@ class ReferenceSet {
 
  private:
   std::string folder_;
+  std::mutex mutex_;
   std::map<std::string, std::unique_ptr<Run>> runs_;
 };
 
@@ -113,6 +117,10 @@ struct EvaluateOptions {
   /// Require the estimate's recorded reference fingerprint to equal the reference file's (an
   /// estimate of another dataset must not be scored against this one).
   bool check_fingerprint = true;
+  /// Files read and scored in parallel (threads; the HDF5 reads themselves are serialised,
+  /// fileio/hdf5_file.h). The results (their order too) and the error thrown for a bad file (the
+  /// first in the list's order) do not depend on it.
+  int jobs = 1;
 };
 
 /// One run evaluated: `estimate` against `truth` (the reference run of `scenario`), absolute

@@ -24,6 +24,7 @@
 #include "pipeline/consistency.h"
 #include "pipeline/ekf_run.h"
 #include "pipeline/evaluate.h"
+#include "pipeline/parallel_for.h"
 #include "pipeline/road_report.h"
 #include "pipeline/tables.h"
 
@@ -75,7 +76,9 @@ ReportTable openloop_report_table(const ReportOptions& o, const io::PaperTables&
       if (e.path().extension() == ".h5") files.push_back(e.path().string());
   if (files.empty()) return missing_table(key, title, "not run: no open-loop files in " + dir.string());
   std::sort(files.begin(), files.end());
-  const auto runs = evaluate_openloop(files, refs, {});
+  EvaluateOptions eo;
+  eo.jobs = o.jobs;
+  const auto runs = evaluate_openloop(files, refs, eo);
   (*counts)[dir.string()] = runs.size();
   return rendered(table6(group_runs(runs, "all").at(0), paper), runs_csv(runs));
 }
@@ -175,8 +178,8 @@ void record_missing(const fs::path& dir, const std::vector<std::string>& estimat
 /// runs without an estimate are recorded (record_missing) for every estimator of `expected`,
 /// every <estimator>/ sub-folder present (ekf-run makes them before it filters, so a folder whose
 /// every run failed is counted) and every estimator with files.
-std::vector<EvaluatedRun> evaluate_folder(const fs::path& dir, ReferenceSet& refs, Report* report, std::ostream* log,
-                                          const std::vector<std::string>& expected = {}) {
+std::vector<EvaluatedRun> evaluate_folder(const fs::path& dir, ReferenceSet& refs, int jobs, Report* report,
+                                          std::ostream* log, const std::vector<std::string>& expected = {}) {
   if (!fs::is_directory(dir)) return {};
   std::vector<std::string> estimators = expected;
   auto add = [&](const std::string& e) {
@@ -193,7 +196,9 @@ std::vector<EvaluatedRun> evaluate_folder(const fs::path& dir, ReferenceSet& ref
       if (f.path().extension() == ".h5") has_files = true;
   }
   if (has_files) {
-    runs = evaluate_estimates(estimates_under(dir), refs, {});
+    EvaluateOptions eo;
+    eo.jobs = jobs;
+    runs = evaluate_estimates(estimates_under(dir), refs, eo);
     report->runs[dir.string()] = runs.size();
     if (log) *log << "evaluate: " << dir.string() << ": " << runs.size() << " estimate files\n";
   }
@@ -242,7 +247,7 @@ ReportTable tuning_report_table(const ReportOptions& o, ReferenceSet& refs, Repo
   std::sort(settings.begin(), settings.end(), [&](const fs::path& a, const fs::path& b) { return split(a) < split(b); });
   std::vector<std::pair<std::string, std::vector<GroupRow>>> rows;
   for (const auto& s : settings) {
-    const auto runs = evaluate_folder(s, refs, counts, log);
+    const auto runs = evaluate_folder(s, refs, o.jobs, counts, log);
     if (!runs.empty()) rows.emplace_back(s.filename().string(), group_runs(runs, "symmetry"));
   }
   if (rows.empty()) return missing_table(key, title, "not run: no estimate files under " + dir.string());
@@ -310,6 +315,7 @@ ReportSection comfort_section(const ReportOptions& o, std::ostream* log) {
     c.seats = vehicle.parameters.seats;
     c.vehicle_name = vehicle.parameters.name;
     c.gravity = vehicle.parameters.gravity;
+    c.jobs = o.jobs;
     if (c.seats.empty()) {
       notes += "- " + p.what + ": not run (" + p.vehicle + " has no seats)\n";
       continue;
@@ -334,13 +340,16 @@ ReportSection comfort_section(const ReportOptions& o, std::ostream* log) {
 /// The consistency table of the full estimate files among `runs` (those written with
 /// --states-only have no /innovation and are skipped): mean NIS (and NEES) per run against its
 /// chi-square 95 % band and the issue's [d/2, 2 d], per estimator and symmetric / asymmetric / all.
-ReportTable consistency_report_table(const std::vector<EvaluatedRun>& runs, const fs::path& dir) {
+ReportTable consistency_report_table(const std::vector<EvaluatedRun>& runs, const fs::path& dir, int jobs) {
   const std::string title = "Consistency: mean NIS and NEES per run against the chi-square 95 % band";
+  std::vector<std::optional<RunConsistency>> read(runs.size());
+  parallel_for_each(runs.size(), jobs, [&](std::size_t k) {
+    // The innovations are the filter's: not again for its smoothed states.
+    if (runs[k].smoother.empty()) read[k] = read_run_consistency(runs[k].path);
+  });
   std::vector<ConsistencyRun> stats;
-  for (const auto& r : runs) {
-    if (!r.smoother.empty()) continue;  // the innovations are the filter's: not again for its smoothed states
-    if (auto c = read_run_consistency(r.path)) stats.push_back({r.id, r.estimator, group_label(r, "symmetry"), *c});
-  }
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    if (read[k]) stats.push_back({runs[k].id, runs[k].estimator, group_label(runs[k], "symmetry"), *read[k]});
   if (stats.empty())
     return missing_table(kConsistencyKey, title,
                          "not run: no full estimate files (with /innovation; not --states-only) under " + dir.string());
@@ -402,12 +411,12 @@ struct VariantTables {
   ReportSection extra_sets;         ///< Tables 12-13 over the sets beyond the paper's 5
 };
 
-VariantTables variant_tables(const fs::path& root, ReferenceSet& refs, const io::PaperTables& paper, Report* report,
-                             std::ostream* log) {
+VariantTables variant_tables(const fs::path& root, ReferenceSet& refs, const io::PaperTables& paper, int jobs,
+                             Report* report, std::ostream* log) {
   VariantTables v;
   // Tables 10-11: baseline, absolute RMSE.
   const fs::path bdir = root / "baseline";
-  const auto baseline = evaluate_folder(bdir, refs, report, log, kBothEstimators);
+  const auto baseline = evaluate_folder(bdir, refs, jobs, report, log, kBothEstimators);
   const std::vector<GroupRow> baseline_rows = group_runs(baseline, "symmetry");
   for (const auto& spec : {kTable10, kTable11})
     v.tables.push_back(baseline.empty() ? missing_table(spec.key, spec.title, "not run: no estimate files under " + bdir.string())
@@ -441,7 +450,7 @@ VariantTables variant_tables(const fs::path& root, ReferenceSet& refs, const io:
         if (k > kPaperPerturbedSets) extra_sets.push_back(s);
       }
     for (const auto& s : sets) {
-      auto runs = evaluate_folder(s, refs, report, log, kBothEstimators);
+      auto runs = evaluate_folder(s, refs, jobs, report, log, kBothEstimators);
       const int k = perturbed_set_index(s.filename().string());
       const bool paper_set = k >= 1 && k <= kPaperPerturbedSets;
       if (!paper_set) extra_sets.push_back(s);
@@ -502,7 +511,7 @@ VariantTables variant_tables(const fs::path& root, ReferenceSet& refs, const io:
       if (!noise_rows.count(dir.string())) {
         const std::vector<std::string> expected =
             spec.kind == "imu" ? kBothEstimators : std::vector<std::string>{"imu+deflection"};
-        noise_rows[dir.string()] = group_runs(evaluate_folder(dir, refs, report, log, expected), "symmetry");
+        noise_rows[dir.string()] = group_runs(evaluate_folder(dir, refs, jobs, report, log, expected), "symmetry");
       }
       if (!find_group_row(noise_rows[dir.string()], spec.estimator, "symmetric")) missing.push_back(dir.string());
       columns.push_back(noise_rows[dir.string()]);
@@ -516,13 +525,13 @@ VariantTables variant_tables(const fs::path& root, ReferenceSet& refs, const io:
       v.tables.push_back(rendered(noise_table(spec, columns, {"baseline", "0.5", "0.25"}, paper)));
     }
   }
-  v.tables.push_back(consistency_report_table(baseline, bdir));
+  v.tables.push_back(consistency_report_table(baseline, bdir, jobs));
   return v;
 }
 
 /// Tables 10-11 (and the consistency table) of `dir` on the tangential-force reference.
 ReportSection tangential_section(const fs::path& dir, ReferenceSet* refs, const std::string& reference_dir,
-                                 const io::PaperTables& paper, Report* report, std::ostream* log) {
+                                 const io::PaperTables& paper, int jobs, Report* report, std::ostream* log) {
   ReportSection s;
   s.key = "tangential_reference";
   s.title = "Tables 10-11 on the reference with tangential tyre forces (" + reference_dir + "), " + dir.string();
@@ -531,14 +540,14 @@ ReportSection tangential_section(const fs::path& dir, ReferenceSet* refs, const 
                 " (mbsim generate --vehicle configs/vehicle_tangential.yaml ... --out " + reference_dir + ")";
     return s;
   }
-  const auto runs = evaluate_folder(dir, *refs, report, log, kBothEstimators);
+  const auto runs = evaluate_folder(dir, *refs, jobs, report, log, kBothEstimators);
   if (runs.empty()) {
     s.missing = "not run: no estimate files under " + dir.string();
     return s;
   }
   const auto rows = group_runs(runs, "symmetry");
   for (const auto& spec : {kTable10, kTable11}) s.tables.push_back(table_10_11(spec, runs, rows, paper));
-  s.tables.push_back(consistency_report_table(runs, dir));
+  s.tables.push_back(consistency_report_table(runs, dir, jobs));
   return s;
 }
 
@@ -627,40 +636,75 @@ Report build_report(const ReportOptions& o, std::ostream* log) {
   if (o.tangential_reference_required && !fs::is_directory(o.tangential_reference_dir))
     throw std::invalid_argument("--tangential-reference: " + o.tangential_reference_dir + ": not a folder of reference files");
   const io::PaperTables paper = io::PaperTables::load(o.paper_path);
-  ReferenceSet refs(o.reference_dir);
-  std::optional<ReferenceSet> tangential_refs;
-  if (fs::is_directory(o.tangential_reference_dir)) tangential_refs.emplace(o.tangential_reference_dir);
+  std::optional<ReferenceSet> refs_holder(std::in_place, o.reference_dir);
   Report report;
   report.timing = read_timing(o.timing_path);
   const fs::path results(o.results_dir);
-
-  report.tables.push_back(openloop_report_table(o, paper, refs, &report.runs));
-  for (auto& t : tables8_9(o, paper)) report.tables.push_back(std::move(t));
-  VariantTables standard = variant_tables(results, refs, paper, &report, log);
-  for (auto& t : standard.tables) report.tables.push_back(std::move(t));
-  report.tables.push_back(tuning_report_table(o, refs, &report, log));
-  report.sections.push_back(std::move(standard.extra_sets));
-  report.sections.push_back(tangential_section(results / "tangential" / "baseline",
-                                               tangential_refs ? &*tangential_refs : nullptr, o.tangential_reference_dir,
-                                               paper, &report, log));
-
-  report.sections.push_back(random_road_section(results / "random", o.random_reference_dir, &report, log));
-  report.sections.push_back(comfort_section(o, log));
-
-  // The paper-faithful estimator (tuneq --variant paper), laid out as the default one.
+  const fs::path vroot = results / "paper_estimator";
+  // Each part's wall time on the log (not in the report: its timing block has the whole).
+  auto timed = [&](const std::string& what, auto part) {
+    const auto start = std::chrono::steady_clock::now();
+    auto out = part();
+    if (log)
+      *log << "evaluate: " << what << ": "
+           << format_number(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2,
+                            evaluation::Notation::kFixed)
+           << " s\n";
+    return out;
+  };
+  // Computed one reference set at a time, so that only one set's truth is held (about 0.6 MB per
+  // 5 s run); put together in the report's order below.
+  std::vector<ReportTable> standard_tables;
+  ReportSection standard_extra_sets, variant_extra_sets, standard_tangential, variant_tangential;
   ReportSection variant;
   variant.key = "paper_estimator";
-  const fs::path vroot = results / "paper_estimator";
   variant.title = "The paper-faithful estimator (tuneq --variant paper), " + vroot.string();
-  if (!fs::is_directory(vroot)) {
-    variant.missing = "not run: no " + vroot.string();
-  } else {
-    VariantTables v = variant_tables(vroot, refs, paper, &report, log);
-    variant.tables = std::move(v.tables);
-    variant.sections.push_back(std::move(v.extra_sets));
-    variant.sections.push_back(tangential_section(vroot / "tangential" / "baseline",
-                                                  tangential_refs ? &*tangential_refs : nullptr,
-                                                  o.tangential_reference_dir, paper, &report, log));
+  {
+    ReferenceSet& refs = *refs_holder;
+    standard_tables.push_back(timed("Table 6", [&] { return openloop_report_table(o, paper, refs, &report.runs); }));
+    for (auto& t : tables8_9(o, paper)) standard_tables.push_back(std::move(t));
+    VariantTables standard = timed("Tables 10-16, " + results.string(),
+                                   [&] { return variant_tables(results, refs, paper, o.jobs, &report, log); });
+    for (auto& t : standard.tables) standard_tables.push_back(std::move(t));
+    standard_extra_sets = std::move(standard.extra_sets);
+    standard_tables.push_back(timed("tuning sensitivity", [&] { return tuning_report_table(o, refs, &report, log); }));
+    if (!fs::is_directory(vroot)) {
+      variant.missing = "not run: no " + vroot.string();
+    } else {
+      VariantTables v = timed("Tables 10-16, " + vroot.string(),
+                              [&] { return variant_tables(vroot, refs, paper, o.jobs, &report, log); });
+      variant.tables = std::move(v.tables);
+      variant_extra_sets = std::move(v.extra_sets);
+    }
+    refs_holder.reset();
+  }
+  {
+    std::optional<ReferenceSet> tangential_refs;
+    if (fs::is_directory(o.tangential_reference_dir)) tangential_refs.emplace(o.tangential_reference_dir);
+    ReferenceSet* t_refs = tangential_refs ? &*tangential_refs : nullptr;
+    standard_tangential = timed("tangential reference", [&] {
+      return tangential_section(results / "tangential" / "baseline", t_refs, o.tangential_reference_dir, paper, o.jobs,
+                                &report, log);
+    });
+    if (variant.present())
+      variant_tangential = timed("tangential reference, paper estimator", [&] {
+        return tangential_section(vroot / "tangential" / "baseline", t_refs, o.tangential_reference_dir, paper, o.jobs,
+                                  &report, log);
+      });
+  }
+  ReportSection roads = timed("random roads", [&] {
+    return random_road_section(results / "random", o.random_reference_dir, &report, log, o.jobs);
+  });
+  ReportSection comfort = timed("comfort", [&] { return comfort_section(o, log); });
+
+  report.tables = std::move(standard_tables);
+  report.sections.push_back(std::move(standard_extra_sets));
+  report.sections.push_back(std::move(standard_tangential));
+  report.sections.push_back(std::move(roads));
+  report.sections.push_back(std::move(comfort));
+  if (variant.present()) {
+    variant.sections.push_back(std::move(variant_extra_sets));
+    variant.sections.push_back(std::move(variant_tangential));
   }
   report.sections.push_back(std::move(variant));
   read_failure_logs(results, &report);

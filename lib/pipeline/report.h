@@ -59,6 +59,9 @@ struct ReportOptions {
   /// Optional file of "<stage> <seconds>" lines (scripts/reproduce.sh writes it); copied into
   /// the report's timing block, which also gets the report's own time as "evaluate".
   std::string timing_path;
+  /// Files read and scored in parallel (threads; >= 1). Every output but the timing block is the
+  /// same for every value (the errors too: the first bad file in the report's order).
+  int jobs = 1;
 };
 
 /// One table of the report.

@@ -9,6 +9,7 @@
 #include "evaluation/road_metrics.h"
 #include "evaluation/table.h"
 #include "io/estimate_file.h"
+#include "pipeline/parallel_for.h"
 #include "math/iso8608.h"
 #include "math/spectral.h"
 
@@ -378,8 +379,9 @@ std::string targets_markdown(const std::vector<RoadRunScore>& scores) {
 
 std::vector<RoadRunScore> score_road_runs(const std::vector<std::string>& estimate_files,
                                           ReferenceSet& references, const EvaluateOptions& options) {
-  std::vector<RoadRunScore> scores;
-  for (const std::string& path : estimate_files) {
+  std::vector<std::vector<RoadRunScore>> slots(estimate_files.size());
+  parallel_for_each(estimate_files.size(), options.jobs, [&](std::size_t k) {
+    const std::string& path = estimate_files[k];
     const io::EstimateFile est = io::read_estimate_file(path);
     const ReferenceSet::Run& ref = references.get(est.provenance.scenario_id);
     if (options.check_fingerprint && est.provenance.reference_fingerprint != ref.fingerprint) {
@@ -387,20 +389,23 @@ std::vector<RoadRunScore> score_road_runs(const std::vector<std::string>& estima
                                   est.provenance.reference_fingerprint + ", " + ref.path + " has " +
                                   ref.fingerprint + ")");
     }
-    if (ref.scenario.road != vehicle::RoadKind::kIso8608) continue;
-    scores.push_back(score_one(path, est.provenance.scenario_id, est.provenance.estimator,
-                               ride_signals(est.time, est.state), ref));
+    if (ref.scenario.road != vehicle::RoadKind::kIso8608) return;
+    slots[k].push_back(score_one(path, est.provenance.scenario_id, est.provenance.estimator,
+                                 ride_signals(est.time, est.state), ref));
     if (est.has_smoothed) {
-      scores.push_back(score_one(path, est.provenance.scenario_id,
-                                 smoothed_estimator(est.provenance.estimator, est.smoother),
-                                 ride_signals(est.time, est.smoothed), ref));
+      slots[k].push_back(score_one(path, est.provenance.scenario_id,
+                                   smoothed_estimator(est.provenance.estimator, est.smoother),
+                                   ride_signals(est.time, est.smoothed), ref));
     }
-  }
+  });
+  std::vector<RoadRunScore> scores;
+  for (auto& slot : slots)
+    for (auto& s : slot) scores.push_back(std::move(s));
   return scores;
 }
 
 ReportSection random_road_section(const fs::path& results_dir, const std::string& reference_dir,
-                                  Report* report, std::ostream* log) {
+                                  Report* report, std::ostream* log, int jobs) {
   ReportSection section;
   section.key = "random_roads";
   section.title = "Random roads (ISO 8608): road reconstruction and class, " + results_dir.string();
@@ -415,7 +420,9 @@ ReportSection random_road_section(const fs::path& results_dir, const std::string
   ReferenceSet refs(reference_dir);
   const std::vector<std::string> files = estimate_files_in(results_dir.string());
   if (log) *log << "random roads: " << files.size() << " estimate files in " << results_dir.string() << "\n";
-  const std::vector<RoadRunScore> scores = score_road_runs(files, refs, EvaluateOptions{});
+  EvaluateOptions eo;
+  eo.jobs = jobs;
+  const std::vector<RoadRunScore> scores = score_road_runs(files, refs, eo);
   if (report) report->runs[results_dir.string()] = scores.size();
   if (scores.empty()) {
     section.missing = "not run: no estimate of an iso8608 run in " + results_dir.string();

@@ -47,7 +47,8 @@ struct RoadRunScore {
 };
 
 /// Scores the estimate files (and, for files with smoothed states, the smoother as estimator
-/// "<estimator>+rts") against `references`. Throws like evaluate_estimates.
+/// "<estimator>+rts") against `references`, options.jobs files at a time (the result does not
+/// depend on it). Throws like evaluate_estimates.
 std::vector<RoadRunScore> score_road_runs(const std::vector<std::string>& estimate_files,
                                           ReferenceSet& references, const EvaluateOptions& options);
 
@@ -55,8 +56,9 @@ std::vector<RoadRunScore> score_road_runs(const std::vector<std::string>& estima
 /// the coherence and PSD ratio against frequency per estimator and class (CSV: every bin), the
 /// class confusion tables and the per-run CSV. "not run" if `results_dir` has no estimates
 /// or `reference_dir` is missing.
+/// `jobs`: files scored in parallel (as score_road_runs).
 ReportSection random_road_section(const std::filesystem::path& results_dir,
                                   const std::string& reference_dir, Report* report,
-                                  std::ostream* log);
+                                  std::ostream* log, int jobs = 1);
 
 }  // namespace ridesense::pipeline

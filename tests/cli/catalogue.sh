@@ -967,6 +967,8 @@ E id=F63 what="evaluate table --group-by colour" file=- place="unknown group fie
 E id=F64 what="evaluate table without estimates" file=- place="estimates is required" value=- -- "$BIN/evaluate" table --reference ref
 E id=F65 what="evaluate table --reference: a missing folder" file=no_such_folder place="not a folder of reference files" value=- -- "$BIN/evaluate" table res/baseline --reference no_such_folder
 E id=F66 what="evaluate: unknown subcommand" file=- place=frobnicate value=- -- "$BIN/evaluate" frobnicate
+E id=F90 what="evaluate report --jobs 0" file=- place=--jobs value="got 0" out=out/F90 -- "${EVR[@]}" --results res --out out/F90 --jobs 0
+E id=F91 what="evaluate report --jobs many (not a number)" file=- place=--jobs value=many out=out/F91 -- "${EVR[@]}" --results res --out out/F91 --jobs many
 
 # --- 11. outputs: existing file or folder in the way, read-only folder, full disk ---------------
 EK=("$BIN/ekf-run" ref --model $M --tuning $T --paper $P --jobs 1 --quiet)

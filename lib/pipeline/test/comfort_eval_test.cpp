@@ -113,6 +113,39 @@ TEST_F(ComfortEvalTest, TheTruthAsAnEstimateGivesTheTruthsIriExactlyAndItsComfor
   EXPECT_EQ(comfort_run_table(runs).rows(), 2u);
 }
 
+TEST_F(ComfortEvalTest, SeveralJobsGiveTheSameRunsInTheSameOrderAndTheTruthOnce) {
+  // Five files of one reference run (its truth computed once).
+  ComfortOptions o = options();
+  o.keep_series = true;
+  o.estimate_files.assign(5, *estimate_);
+  const std::vector<ComfortRun> one = evaluate_comfort(*model_, o);
+  ASSERT_EQ(one.size(), 5u);
+  for (int jobs : {2, 4}) {
+    o.jobs = jobs;
+    const std::vector<ComfortRun> many = evaluate_comfort(*model_, o);
+    EXPECT_EQ(comfort_run_table(many).csv(), comfort_run_table(one).csv()) << jobs;
+    EXPECT_EQ(comfort_group_table(many, "symmetry").csv(), comfort_group_table(one, "symmetry").csv()) << jobs;
+    ASSERT_EQ(many.size(), one.size());
+    for (std::size_t i = 0; i < many.size(); ++i) {
+      EXPECT_EQ(many[i].f_z_truth, one[i].f_z_truth) << i;
+      EXPECT_EQ(many[i].f_z_estimate, one[i].f_z_estimate) << i;
+    }
+  }
+  // Their reference missing: the error names it, for any jobs (and is not cached as a truth).
+  const fs::path other = *dir_ / "empty_reference";
+  fs::create_directories(other);
+  o.reference_dir = other.string();
+  for (int jobs : {1, 3}) {
+    o.jobs = jobs;
+    try {
+      evaluate_comfort(*model_, o);
+      ADD_FAILURE() << "a missing reference was accepted";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(*id_), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST_F(ComfortEvalTest, EstimatesAloneNeedTheSpeedForTheIri) {
   ComfortOptions o = options();
   o.reference_dir.clear();

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -239,6 +241,67 @@ TEST_F(ReportTest, ReportHasEveryTableWithItsInputsAndValidatesAgainstThePaperKe
   EXPECT_TRUE(fs::exists(*dir_ / "out" / "report.md"));
   EXPECT_TRUE(fs::exists(*dir_ / "out" / "tables" / "table10_rmse_symmetric.csv"));
   EXPECT_TRUE(fs::exists(*dir_ / "out" / "runs" / "table13_rmse_perturbed_asymmetric.csv"));
+}
+
+/// Every file write_report writes under `dir` (relative path -> contents).
+std::map<std::string, std::string> report_files(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) {
+      std::ifstream in(e.path(), std::ios::binary);
+      out[fs::relative(e.path(), dir).string()] = std::string(std::istreambuf_iterator<char>(in), {});
+    }
+  return out;
+}
+
+TEST_F(ReportTest, TheReportIsTheSameForEveryNumberOfJobsButItsOwnTime) {
+  ReportOptions o;
+  o.results_dir = (*dir_ / "results").string();
+  o.reference_dir = (*dir_ / "reference").string();
+  o.paper_path = kSource + "/configs/paper_tables.yaml";
+  std::vector<std::map<std::string, std::string>> outputs;
+  for (int jobs : {1, 2, 5}) {
+    o.jobs = jobs;
+    Report r = build_report(o);
+    ASSERT_EQ(r.timing.size(), 1u);
+    EXPECT_EQ(r.timing[0].first, "evaluate");
+    r.timing.clear();  // the report's own wall time: the one field that may differ
+    const fs::path out = *dir_ / ("out_jobs" + std::to_string(jobs));
+    fs::remove_all(out);
+    write_report(r, out.string());
+    outputs.push_back(report_files(out));
+    fs::remove_all(out);
+  }
+  ASSERT_GT(outputs[0].size(), 10u);  // report.md, report.json, tables/ and runs/ of every table
+  EXPECT_EQ(outputs[0].count("report.json"), 1u);
+  EXPECT_EQ(outputs[0].count("runs/table10_rmse_symmetric.csv"), 1u);
+  for (std::size_t i = 1; i < outputs.size(); ++i) {
+    EXPECT_EQ(outputs[i].size(), outputs[0].size());
+    for (const auto& [name, text] : outputs[0]) EXPECT_EQ(outputs[i][name], text) << name << ", run " << i;
+  }
+}
+
+TEST_F(ReportTest, WithSeveralJobsTheErrorIsThatOfTheFirstBadFile) {
+  ReferenceSet refs((*dir_ / "reference").string());
+  auto files = estimate_files_in((*dir_ / "results" / "baseline").string());
+  ASSERT_GE(files.size(), 4u);
+  // Two unreadable files among good ones: the first in the list is the one named, every time.
+  const fs::path bad = *dir_ / "bad_estimates";
+  fs::create_directories(bad);
+  for (const char* name : {"first.h5", "second.h5"}) io::write_file_atomically((bad / name).string(), "not HDF5\n");
+  files.insert(files.begin() + 1, (bad / "first.h5").string());
+  files.insert(files.begin() + 3, (bad / "second.h5").string());
+  for (int jobs : {1, 2, 4}) {
+    EvaluateOptions eo;
+    eo.jobs = jobs;
+    try {
+      evaluate_estimates(files, refs, eo);
+      ADD_FAILURE() << "bad files accepted with " << jobs << " jobs";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find("first.h5"), std::string::npos) << jobs << ": " << e.what();
+    }
+  }
+  fs::remove_all(bad);
 }
 
 /// The numbers at `path` of a report.json.

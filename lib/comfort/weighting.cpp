@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "math/spectral.h"
 
@@ -113,9 +115,24 @@ std::vector<double> apply_weighting(Weighting w, const std::vector<double>& sign
   std::vector<cd> x(big_n, cd(0.0, 0.0));
   for (std::size_t i = 0; i < n; ++i) x[i] = cd(signal[i] - mean, 0.0);
   math::fft(x, false);
-  x[0] *= weighting_response(w, 0.0);
+  // H at the bins, kept per thread for the last weighting, rate and size (a seat's axes and
+  // every run of a dataset share them): the same values as computed afresh.
+  struct Response {
+    Weighting w;
+    double sample_rate = 0.0;
+    std::vector<cd> h;  // bins 0 .. big_n / 2
+  };
+  thread_local Response cache[4];
+  Response& r = cache[static_cast<int>(w) & 3];
+  if (r.w != w || r.sample_rate != sample_rate || r.h.size() != big_n / 2 + 1) {
+    std::vector<cd> h(big_n / 2 + 1);
+    h[0] = weighting_response(w, 0.0);
+    for (std::size_t k = 1; k <= big_n / 2; ++k) h[k] = weighting_response(w, double(k) * sample_rate / double(big_n));
+    r = {w, sample_rate, std::move(h)};
+  }
+  x[0] *= r.h[0];
   for (std::size_t k = 1; k <= big_n / 2; ++k) {
-    const cd h = weighting_response(w, double(k) * sample_rate / double(big_n));
+    const cd h = r.h[k];
     x[k] *= h;
     if (k != big_n - k) x[big_n - k] *= std::conj(h);
   }

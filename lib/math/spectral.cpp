@@ -17,6 +17,31 @@ bool is_power_of_two(std::size_t n) { return n != 0 && (n & (n - 1)) == 0; }
 
 }  // namespace
 
+namespace {
+
+/// The twiddles of an n-point transform, exp(sign 2 pi i k / n) for k < n/2, each from its own
+/// cos/sin, kept per thread for the last size and direction asked (comfort weightings and Welch
+/// segments transform many records of one size). Stage `len` takes every (n / len)-th entry:
+/// sign 2 pi (k m) / (len m) rounds exactly as sign 2 pi k / len for m a power of two, so the
+/// values are those a stage computes for itself, bit for bit.
+const std::vector<std::complex<double>>& twiddles(std::size_t n, bool inverse) {
+  thread_local std::vector<std::complex<double>> table[2];
+  thread_local std::size_t size[2] = {0, 0};
+  std::vector<std::complex<double>>& t = table[inverse ? 1 : 0];
+  if (size[inverse ? 1 : 0] != n) {
+    const double sign = inverse ? 1.0 : -1.0;
+    t.resize(n / 2);
+    for (std::size_t k = 0; k < n / 2; ++k) {
+      const double angle = sign * 2.0 * M_PI * static_cast<double>(k) / static_cast<double>(n);
+      t[k] = {std::cos(angle), std::sin(angle)};
+    }
+    size[inverse ? 1 : 0] = n;
+  }
+  return t;
+}
+
+}  // namespace
+
 void fft(std::vector<std::complex<double>>& a, bool inverse) {
   const std::size_t n = a.size();
   if (!is_power_of_two(n)) {
@@ -29,19 +54,13 @@ void fft(std::vector<std::complex<double>>& a, bool inverse) {
     j ^= bit;
     if (i < j) std::swap(a[i], a[j]);
   }
-  const double sign = inverse ? 1.0 : -1.0;
+  const std::vector<std::complex<double>>& twiddle = twiddles(n, inverse);
   for (std::size_t len = 2; len <= n; len <<= 1) {
-    const std::size_t half = len / 2;
-    // Twiddles of this stage, each from its own cos/sin (no accumulated recurrence error).
-    std::vector<std::complex<double>> twiddle(half);
-    for (std::size_t k = 0; k < half; ++k) {
-      const double angle = sign * 2.0 * M_PI * static_cast<double>(k) / static_cast<double>(len);
-      twiddle[k] = {std::cos(angle), std::sin(angle)};
-    }
+    const std::size_t half = len / 2, stride = n / len;
     for (std::size_t start = 0; start < n; start += len) {
       for (std::size_t k = 0; k < half; ++k) {
         const std::complex<double> u = a[start + k];
-        const std::complex<double> v = a[start + k + half] * twiddle[k];
+        const std::complex<double> v = a[start + k + half] * twiddle[k * stride];
         a[start + k] = u + v;
         a[start + k + half] = u - v;
       }

@@ -81,30 +81,42 @@ double sample_rate_of(const std::vector<double>& t, const std::string& path) {
   return static_cast<double>(t.size() - 1) / (t.back() - t.front());
 }
 
+/// comfort::evaluate_seat_comfort's metrics at each seat, the rotational axes weighted once: the
+/// angular acceleration is the chassis's, the same at every seat (comfort::point_motion), so are
+/// its weighted r.m.s. values. The weightings run in evaluate_seat_comfort's order (x, r_x, y,
+/// r_y, z, r_z), so that a record it refuses is refused with the same message.
 std::vector<SeatMetrics> seat_metrics(const Motion& m, const ComfortOptions& o, const std::string& path) {
   const double fs = sample_rate_of(m.time, path);
+  const comfort::Weighting translational[3] = {comfort::Weighting::Wd, comfort::Weighting::Wd, comfort::Weighting::Wk};
   std::vector<SeatMetrics> out;
-  for (const vehicle::SeatPoint& seat : o.seats) {
-    std::vector<Vec3> f, w;
-    f.reserve(m.chassis.size());
-    w.reserve(m.chassis.size());
-    for (const comfort::ChassisMotion& c : m.chassis) {
-      const comfort::PointMotion p = comfort::point_motion(c, seat.position, o.gravity);
-      f.push_back(p.specific_force);
-      w.push_back(p.angular_acceleration);
-    }
-    comfort::SeatComfort sc;
+  Vec3 rms_r = Vec3::Zero();
+  std::vector<double> channel(m.chassis.size());
+  for (std::size_t s = 0; s < o.seats.size(); ++s) {
+    const vehicle::SeatPoint& seat = o.seats[s];
+    std::vector<comfort::PointMotion> p;
+    p.reserve(m.chassis.size());
+    for (const comfort::ChassisMotion& c : m.chassis) p.push_back(comfort::point_motion(c, seat.position, o.gravity));
+    SeatMetrics metrics;
+    Vec3 rms_t = Vec3::Zero();
     try {
-      sc = comfort::evaluate_seat_comfort(f, w, fs);
+      for (int i = 0; i < 3; ++i) {
+        for (std::size_t j = 0; j < p.size(); ++j) channel[j] = p[j].specific_force[i];
+        const std::vector<double> a_w = comfort::apply_weighting(translational[i], channel, fs);
+        rms_t[i] = comfort::weighted_rms(a_w);
+        if (i == 2) {
+          metrics.a_wz = rms_t[i];
+          metrics.vdv_z = comfort::vibration_dose_value(a_w, fs);
+          metrics.mtvv_z = comfort::mtvv(a_w, fs);
+        }
+        if (s > 0) continue;
+        for (std::size_t j = 0; j < p.size(); ++j) channel[j] = p[j].angular_acceleration[i];
+        rms_r[i] = comfort::weighted_rms(comfort::apply_weighting(comfort::Weighting::We, channel, fs));
+      }
+      metrics.a_v = comfort::vibration_total_value(rms_t, rms_r);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(path + ": seat '" + seat.name + "': " + e.what());
     }
-    SeatMetrics s;
-    s.a_wz = sc.translational[2].rms;
-    s.vdv_z = sc.translational[2].vdv;
-    s.mtvv_z = sc.translational[2].mtvv;
-    s.a_v = sc.vibration_total_value;
-    out.push_back(s);
+    out.push_back(metrics);
   }
   return out;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <iterator>
 #include <map>
 #include <sstream>
@@ -9,9 +10,11 @@
 #include "evaluation/road_metrics.h"
 #include "evaluation/table.h"
 #include "io/estimate_file.h"
-#include "pipeline/parallel_for.h"
+#include "io/reference_file.h"
 #include "math/iso8608.h"
 #include "math/spectral.h"
+#include "pipeline/generate.h"
+#include "pipeline/parallel_for.h"
 
 namespace ridesense::pipeline {
 namespace {
@@ -417,12 +420,33 @@ ReportSection random_road_section(const fs::path& results_dir, const std::string
     section.missing = "not run: no reference folder " + reference_dir;
     return section;
   }
-  ReferenceSet refs(reference_dir);
   const std::vector<std::string> files = estimate_files_in(results_dir.string());
   if (log) *log << "random roads: " << files.size() << " estimate files in " << results_dir.string() << "\n";
-  EvaluateOptions eo;
-  eo.jobs = jobs;
-  const std::vector<RoadRunScore> scores = score_road_runs(files, refs, eo);
+  // The files grouped by their reference run (the name's stem, <estimator>/<id>.h5), each group
+  // scored by one thread against its own reference set, released after it: `jobs` reference runs
+  // (2.6 MB each at 20 s) are held at a time, not all of them. The error thrown is that of the
+  // first bad file in the list's order, as when scored one after the other.
+  std::map<std::string, std::vector<std::size_t>> by_id;
+  for (std::size_t k = 0; k < files.size(); ++k) by_id[fs::path(files[k]).stem().string()].push_back(k);
+  std::vector<const std::vector<std::size_t>*> groups;
+  for (const auto& [id, members] : by_id) groups.push_back(&members);
+  std::vector<std::vector<RoadRunScore>> slots(files.size());
+  std::vector<std::exception_ptr> errors(files.size());
+  parallel_for_each(groups.size(), jobs, [&](std::size_t g) {
+    ReferenceSet refs(reference_dir);
+    for (std::size_t k : *groups[g]) {
+      try {
+        slots[k] = score_road_runs({files[k]}, refs, EvaluateOptions{});
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  });
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  std::vector<RoadRunScore> scores;
+  for (auto& slot : slots)
+    for (auto& score : slot) scores.push_back(std::move(score));
   if (report) report->runs[results_dir.string()] = scores.size();
   if (scores.empty()) {
     section.missing = "not run: no estimate of an iso8608 run in " + results_dir.string();
@@ -432,8 +456,13 @@ ReportSection random_road_section(const fs::path& results_dir, const std::string
   // estimate"); the missing ones are listed like the paper matrix's.
   std::size_t missing_total = 0;
   std::vector<std::string> ids;  // the random-road runs of the reference folder (sorted)
-  for (const std::string& id : refs.ids())
-    if (refs.get(id).scenario.road == vehicle::RoadKind::kIso8608) ids.push_back(id);
+  io::ReferenceParts attributes_only;  // the scenario: no table
+  attributes_only.config = attributes_only.all_truth = attributes_only.ride_truth = attributes_only.chassis_rates =
+      attributes_only.sensors = false;
+  for (const std::string& id : ReferenceSet(reference_dir).ids())
+    if (io::read_reference_file(reference_path(reference_dir, id), attributes_only).scenario.road ==
+        vehicle::RoadKind::kIso8608)
+      ids.push_back(id);
   for (const std::string estimator : {"imu", "imu+deflection"}) {
     std::vector<std::string> got, missing;
     for (const RoadRunScore& s : scores)

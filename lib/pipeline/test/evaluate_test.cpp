@@ -281,6 +281,41 @@ TEST_F(ReportTest, TheReportIsTheSameForEveryNumberOfJobsButItsOwnTime) {
   }
 }
 
+TEST_F(ReportTest, ReferencePartsReadOnlyTheTablesAskedForWithTheSameValues) {
+  const std::string path = reference_path((*dir_ / "reference").string(), ReferenceSet((*dir_ / "reference").string()).ids()[0]);
+  const io::ReferenceFile whole = io::read_reference_file(path);
+  EXPECT_EQ(whole.fingerprint, io::existing_reference_fingerprint(path).value_or("?"));
+  io::ReferenceParts ride;  // what ReferenceSet reads
+  ride.config = ride.all_truth = ride.chassis_rates = ride.sensors = false;
+  const io::ReferenceFile r = io::read_reference_file(path, ride);
+  EXPECT_EQ(r.fingerprint, whole.fingerprint);
+  EXPECT_EQ(r.scenario.id, whole.scenario.id);
+  EXPECT_EQ(r.scenario.obstacle_time, whole.scenario.obstacle_time);
+  EXPECT_EQ(r.z.data, whole.z.data);
+  EXPECT_EQ(r.loaded_radius.data, whole.loaded_radius.data);
+  EXPECT_EQ(r.contact_height.data, whole.contact_height.data);
+  EXPECT_EQ(r.z_ddot.rows, 0u);
+  EXPECT_EQ(r.tyre_force.rows, 0u);
+  EXPECT_EQ(r.accelerometer.rows, 0u);
+  EXPECT_TRUE(r.vehicle_name.empty());
+  io::ReferenceParts rates;  // what the comfort section reads
+  rates.all_truth = rates.ride_truth = rates.sensors = false;
+  const io::ReferenceFile c = io::read_reference_file(path, rates);
+  EXPECT_EQ(c.vehicle_name, whole.vehicle_name);
+  EXPECT_EQ(c.z_ddot.data, whole.z_ddot.data);
+  EXPECT_EQ(c.z_dot.data, whole.z_dot.data);
+  EXPECT_EQ(c.strut_length.rows, 0u);
+  // The signals ReferenceSet keeps are those of the whole file.
+  ReferenceSet refs((*dir_ / "reference").string());
+  const RideSignals full = reference_signals(whole);
+  const ReferenceSet::Run& run = refs.get(whole.scenario_id);
+  EXPECT_EQ(run.fingerprint, whole.fingerprint);
+  EXPECT_EQ(run.truth.pitch, full.pitch);
+  EXPECT_EQ(run.truth.deflection, full.deflection);
+  EXPECT_EQ(run.truth.loaded_radius, full.loaded_radius);
+  EXPECT_EQ(run.truth.time, full.time);
+}
+
 TEST_F(ReportTest, WithSeveralJobsTheErrorIsThatOfTheFirstBadFile) {
   ReferenceSet refs((*dir_ / "reference").string());
   auto files = estimate_files_in((*dir_ / "results" / "baseline").string());

@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 
 #include "comfort/comfort_metrics.h"
@@ -15,6 +16,7 @@
 #include "io/estimate_file.h"
 #include "io/reference_file.h"
 #include "pipeline/evaluate.h"
+#include "pipeline/parallel_for.h"
 #include "reduced/ride_state.h"
 
 namespace ridesense::pipeline {
@@ -79,30 +81,42 @@ double sample_rate_of(const std::vector<double>& t, const std::string& path) {
   return static_cast<double>(t.size() - 1) / (t.back() - t.front());
 }
 
+/// comfort::evaluate_seat_comfort's metrics at each seat, the rotational axes weighted once: the
+/// angular acceleration is the chassis's, the same at every seat (comfort::point_motion), so are
+/// its weighted r.m.s. values. The weightings run in evaluate_seat_comfort's order (x, r_x, y,
+/// r_y, z, r_z), so that a record it refuses is refused with the same message.
 std::vector<SeatMetrics> seat_metrics(const Motion& m, const ComfortOptions& o, const std::string& path) {
   const double fs = sample_rate_of(m.time, path);
+  const comfort::Weighting translational[3] = {comfort::Weighting::Wd, comfort::Weighting::Wd, comfort::Weighting::Wk};
   std::vector<SeatMetrics> out;
-  for (const vehicle::SeatPoint& seat : o.seats) {
-    std::vector<Vec3> f, w;
-    f.reserve(m.chassis.size());
-    w.reserve(m.chassis.size());
-    for (const comfort::ChassisMotion& c : m.chassis) {
-      const comfort::PointMotion p = comfort::point_motion(c, seat.position, o.gravity);
-      f.push_back(p.specific_force);
-      w.push_back(p.angular_acceleration);
-    }
-    comfort::SeatComfort sc;
+  Vec3 rms_r = Vec3::Zero();
+  std::vector<double> channel(m.chassis.size());
+  for (std::size_t s = 0; s < o.seats.size(); ++s) {
+    const vehicle::SeatPoint& seat = o.seats[s];
+    std::vector<comfort::PointMotion> p;
+    p.reserve(m.chassis.size());
+    for (const comfort::ChassisMotion& c : m.chassis) p.push_back(comfort::point_motion(c, seat.position, o.gravity));
+    SeatMetrics metrics;
+    Vec3 rms_t = Vec3::Zero();
     try {
-      sc = comfort::evaluate_seat_comfort(f, w, fs);
+      for (int i = 0; i < 3; ++i) {
+        for (std::size_t j = 0; j < p.size(); ++j) channel[j] = p[j].specific_force[i];
+        const std::vector<double> a_w = comfort::apply_weighting(translational[i], channel, fs);
+        rms_t[i] = comfort::weighted_rms(a_w);
+        if (i == 2) {
+          metrics.a_wz = rms_t[i];
+          metrics.vdv_z = comfort::vibration_dose_value(a_w, fs);
+          metrics.mtvv_z = comfort::mtvv(a_w, fs);
+        }
+        if (s > 0) continue;
+        for (std::size_t j = 0; j < p.size(); ++j) channel[j] = p[j].angular_acceleration[i];
+        rms_r[i] = comfort::weighted_rms(comfort::apply_weighting(comfort::Weighting::We, channel, fs));
+      }
+      metrics.a_v = comfort::vibration_total_value(rms_t, rms_r);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(path + ": seat '" + seat.name + "': " + e.what());
     }
-    SeatMetrics s;
-    s.a_wz = sc.translational[2].rms;
-    s.vdv_z = sc.translational[2].vdv;
-    s.mtvv_z = sc.translational[2].mtvv;
-    s.a_v = sc.vibration_total_value;
-    out.push_back(s);
+    out.push_back(metrics);
   }
   return out;
 }
@@ -132,15 +146,64 @@ double relative(double estimate, double truth) {
 
 }  // namespace
 
+namespace {
+
+/// The truth's metrics of each reference run, computed once (by the first thread that needs
+/// them; the others wait for that run only). The reference file itself is not kept.
+class TruthCache {
+ public:
+  struct Entry {
+    std::mutex mutex;
+    bool done = false;
+    vehicle::Scenario scenario;
+    std::vector<SeatMetrics> seats;
+    std::array<double, 2> iri{};
+    std::vector<double> series;  ///< keep_series: the first seat's f_z
+  };
+  /// The entry of `id`, computed if it is not yet; throws (and stays to be computed) for a
+  /// reference that cannot be read or is of another vehicle.
+  const Entry& get(const std::string& id, const ComfortOptions& o) {
+    Entry* e = nullptr;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto& slot = entries_[id];
+      if (!slot) slot = std::make_unique<Entry>();
+      e = slot.get();
+    }
+    std::lock_guard<std::mutex> lock(e->mutex);
+    if (e->done) return *e;
+    const std::string ref_path = (std::filesystem::path(o.reference_dir) / (id + ".h5")).string();
+    io::ReferenceParts parts;  // the stored vehicle's name, z, z_dot, z_ddot, contact heights
+    parts.all_truth = parts.ride_truth = parts.sensors = false;
+    const io::ReferenceFile ref = io::read_reference_file(ref_path, parts);
+    if (!o.vehicle_name.empty() && ref.vehicle_name != o.vehicle_name)
+      throw std::invalid_argument(ref_path + ": the run is of vehicle '" + ref.vehicle_name +
+                                  "', the seats are of '" + o.vehicle_name + "' (give its vehicle file with --vehicle)");
+    const Motion t = truth_motion(ref);
+    e->scenario = ref.scenario;
+    e->seats = seat_metrics(t, o, ref_path);
+    e->iri = iri_of(t, ref.scenario.speed, o.iri_spacing);
+    if (o.keep_series) e->series = vertical_series(t, o);
+    e->done = true;
+    return *e;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::unique_ptr<Entry>> entries_;
+};
+
+}  // namespace
+
 std::vector<ComfortRun> evaluate_comfort(const reduced::ReducedModel& model, const ComfortOptions& o) {
   if (o.seats.empty()) throw std::invalid_argument("evaluate comfort: the vehicle file has no seats (add a `seats:` list)");
   if (!o.reference_dir.empty() && !std::filesystem::is_directory(o.reference_dir))
     throw std::invalid_argument(o.reference_dir + ": not a folder of reference files");
-  std::map<std::string, std::unique_ptr<io::ReferenceFile>> refs;
-  std::map<std::string, std::pair<std::vector<SeatMetrics>, std::array<double, 2>>> truth_cache;
-  std::map<std::string, std::vector<double>> truth_series;
-  std::vector<ComfortRun> out;
-  for (const std::string& path : o.estimate_files) {
+  TruthCache truth;
+  // One slot per file (its run and its smoothed run), filled in parallel, joined in file order.
+  std::vector<std::vector<ComfortRun>> slots(o.estimate_files.size());
+  parallel_for_each(o.estimate_files.size(), o.jobs, [&](std::size_t k) {
+    const std::string& path = o.estimate_files[k];
     const io::EstimateFile est = io::read_estimate_file(path);
     ComfortRun base;
     base.id = est.provenance.scenario_id;
@@ -148,23 +211,13 @@ std::vector<ComfortRun> evaluate_comfort(const reduced::ReducedModel& model, con
     for (const vehicle::SeatPoint& s : o.seats) base.seats.push_back(s.name);
     double speed = o.speed;
     if (!o.reference_dir.empty()) {
-      auto& ref = refs[base.id];
-      if (!ref) {
-        const std::string ref_path = (std::filesystem::path(o.reference_dir) / (base.id + ".h5")).string();
-        ref = std::make_unique<io::ReferenceFile>(io::read_reference_file(ref_path));
-        if (!o.vehicle_name.empty() && ref->vehicle_name != o.vehicle_name)
-          throw std::invalid_argument(ref_path + ": the run is of vehicle '" + ref->vehicle_name +
-                                      "', the seats are of '" + o.vehicle_name + "' (give its vehicle file with --vehicle)");
-        const Motion t = truth_motion(*ref);
-        truth_cache[base.id] = {seat_metrics(t, o, ref_path), iri_of(t, ref->scenario.speed, o.iri_spacing)};
-        if (o.keep_series) truth_series[base.id] = vertical_series(t, o);
-      }
-      base.scenario = ref->scenario;
+      const TruthCache::Entry& t = truth.get(base.id, o);
+      base.scenario = t.scenario;
       base.has_truth = true;
-      speed = ref->scenario.speed;
-      base.truth = truth_cache[base.id].first;
-      base.iri_truth = truth_cache[base.id].second;
-      if (o.keep_series) base.f_z_truth = truth_series[base.id];
+      speed = t.scenario.speed;
+      base.truth = t.seats;
+      base.iri_truth = t.iri;
+      if (o.keep_series) base.f_z_truth = t.series;
     } else {
       base.iri_truth = {kNaN, kNaN};
     }
@@ -178,11 +231,14 @@ std::vector<ComfortRun> evaluate_comfort(const reduced::ReducedModel& model, con
         r.time = m.time;
         r.f_z_estimate = vertical_series(m, o);
       }
-      out.push_back(std::move(r));
+      slots[k].push_back(std::move(r));
     };
     add(est.provenance.estimator, est.state);
     if (est.has_smoothed) add(smoothed_estimator(est.provenance.estimator, est.smoother), est.smoothed);
-  }
+  });
+  std::vector<ComfortRun> out;
+  for (auto& slot : slots)
+    for (auto& r : slot) out.push_back(std::move(r));
   return out;
 }
 

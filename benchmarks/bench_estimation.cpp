@@ -250,11 +250,13 @@ void BM_EkfPieceKalmanUpdate(benchmark::State& state) {
     reduced::StateVec x = s.x;
     estimation::StateMat p = s.p;
     estimation::KalmanUpdate<reduced::kStateSize> k;
+    if (state.range(1) == 1) k.method = estimation::KalmanUpdate<reduced::kStateSize>::Method::kJoint;
     benchmark::DoNotOptimize(k.apply(&x, &p, s.y, h, hj, s.settings.noise_variance));
     benchmark::DoNotOptimize(p.data());
   }
 }
-BENCHMARK(BM_EkfPieceKalmanUpdate)->Arg(1)->Arg(2)->ArgName("estimator");
+// joint:0 the sequential scalar rows (the filter's), joint:1 the Cholesky/Joseph form of S.
+BENCHMARK(BM_EkfPieceKalmanUpdate)->ArgsProduct({{1, 2}, {0, 1}})->ArgNames({"estimator", "joint"});
 
 void BM_EkfPieceCholesky30(benchmark::State& state) {
   // The positive-definiteness check after every measurement update.

@@ -17,7 +17,8 @@ paper (6, 8-16), ours beside theirs.
 
 Stages:
   deps          scripts/install_deps.sh (apt-get, only what is missing)
-  build         Release build in build/
+  build         Release build in build/ of the six tools only (mbsim, fitmodel, tuneq, ekf-run,
+                observability, evaluate); the tests and benchmarks are scripts/test.sh's
   static        mbsim static: the static equilibrium of the paper's vehicle
   generate      mbsim generate: the 72-run reference dataset of Table 4 in data/reference
   summary       mbsim summary: every file checked
@@ -92,7 +93,9 @@ stage() {
 
 stage deps ./scripts/install_deps.sh
 stage configure cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
-stage build cmake --build build --parallel "${jobs}"
+# Only what the stages run: the six tools (tests and benchmarks are scripts/test.sh's; the same
+# build/ folder serves both, so test.sh then builds only the rest).
+stage build cmake --build build --parallel "${jobs}" --target mbsim fitmodel tuneq ekf-run observability evaluate
 stage static "${mbsim}" static --vehicle configs/vehicle.yaml
 stage generate "${mbsim}" generate --vehicle configs/vehicle.yaml --sensors configs/sensors.yaml \
   --scenarios scenarios/paper.yaml --out data/reference --jobs "${jobs}" "${force[@]}"

@@ -63,7 +63,7 @@ StateVec propagate_with(const reduced::ReducedModel& model, const StateVec& x, d
                         StateMat* a, TimeUpdateFactors* factors, reduced::ModelDerivatives& dyn,
                         reduced::ModelDerivatives& rates, const FilterVariant& variant) {
   const bool jacobians = a != nullptr || factors != nullptr;
-  model.accelerations(x, &dyn, jacobians);  // eq. 54
+  model.accelerations(x, &dyn, jacobians, a != nullptr);  // eq. 54; the dense d f_mb/dx only for A
   StateVec next = x;
   next.segment<7>(StateIndex::kZDot) += dt * dyn.z_ddot;                          // eq. 56
   next.segment<7>(StateIndex::kZ) += dt * x.segment<7>(StateIndex::kZDot);

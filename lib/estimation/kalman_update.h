@@ -1,6 +1,21 @@
 // The measurement update of a Kalman filter (paper eqs. 50-52), for any state dimension N and up
-// to 20 measurement rows m: gain through the Cholesky factor of S, Joseph-form covariance.
+// to 20 measurement rows m. R is diagonal, so two evaluations give the same x+ and P+ (to
+// round-off; covariance_update_test):
 //
+// Sequential (the default, KalmanUpdate::Method::kSequential): the rows one at a time, each a
+// scalar update on the prior linearisation (H and h(x-) of the prior; the innovation of row k is
+// corrected by what rows 1..k-1 moved x):
+//   nu_k = y_k - h_k - H_k (x_{k-1} - x-),  u = P_{k-1} H_k^T,  s = H_k u + r_k,
+//   x_k = x_{k-1} + u nu_k / s,  P_k = P_{k-1} - u u^T / s                 (eqs. 50-52, m = 1)
+// For a scalar row with the optimal gain u / s, the Joseph form (eq. 52) and P - u u^T / s are
+// the same matrix; only P's lower triangle is updated (then mirrored: P+ exactly symmetric), and
+// u reads P's lower triangle only. No S inverse: about m (N^2/2 + N nnz_k) multiply-adds
+// (6-9k for m = 13-17) against the joint form's 31-40k. The reported innovation and its
+// variance are the joint ones (y - h(x-) and diag(H P- H^T) + r, the latter from the stored u's:
+// H_k P- H_k^T = H_k P_{k-1} H_k^T + sum_{i<k} (H_k u_i)^2 / s_i), and NIS = sum nu_k^2 / s_k,
+// which equals nu^T S^-1 nu (the sequential s_k are the pivots of S's LDL^T factorisation).
+//
+// Joint (Method::kJoint): gain through the Cholesky factor of S, Joseph-form covariance.
 //   U = P H^T (N x m),  S = H P H^T + R = H U + R (m x m),  S = L L^T      (L lower, Cholesky)
 //   K = U S^-1 = (U L^-T) L^-1                                              (eq. 50)
 //   x+ = x + K nu,  nu = y - h(x)                                           (eq. 51)
@@ -149,6 +164,10 @@ struct KalmanUpdate {
   using Gain = Eigen::Matrix<double, N, Eigen::Dynamic, 0, N, kMaxRows>;
   using Wide = Eigen::Matrix<double, N, Eigen::Dynamic, 0, N, 2 * kMaxRows>;
 
+  /// How the rows are processed (see the file comment); both give x+ and P+ to round-off.
+  enum class Method { kSequential, kJoint };
+  Method method = Method::kSequential;
+
   std::string error;  ///< empty on success
   MVec innovation, innovation_variance;
   double nis = 0;
@@ -163,20 +182,113 @@ struct KalmanUpdate {
                      "Kalman update with " + std::to_string(m) + " rows of H (1 to " + std::to_string(kMaxRows) +
                          "), " + std::to_string(y.size()) + " of y, " + std::to_string(h.size()) + " of h, " +
                          std::to_string(r.size()) + " of R");
-    // Non-zeros of H, row by row: row k holds nz_col/nz_val[nz_begin[k] .. nz_begin[k + 1]).
-    std::array<int, kMaxRows * N> nz_col;
-    std::array<double, kMaxRows * N> nz_val;
-    std::array<int, kMaxRows + 1> nz_begin;
-    int nnz = 0;
+    if (method == Method::kSequential) return apply_sequential(x, p, y, h, hj, r);
+    return apply_joint(x, p, y, h, hj, r);
+  }
+
+ private:
+  /// The non-zeros of H, row by row: row k holds col/val[begin[k] .. begin[k + 1]).
+  struct SparseRows {
+    std::array<int, kMaxRows * N> col;
+    std::array<double, kMaxRows * N> val;
+    std::array<int, kMaxRows + 1> begin;
+    explicit SparseRows(const HMat& hj) {
+      const int m = static_cast<int>(hj.rows());
+      int nnz = 0;
+      for (int k = 0; k < m; ++k) {
+        begin[k] = nnz;
+        for (int c = 0; c < N; ++c) {  // written always, kept if non-zero (no branch)
+          col[nnz] = c;
+          val[nnz] = hj(k, c);
+          nnz += hj(k, c) != 0.0;
+        }
+      }
+      begin[m] = nnz;
+    }
+    /// Row k of H times the vector v.
+    template <class V>
+    double dot(int k, const V& v) const {
+      double sum = 0.0;
+      for (int e = begin[k]; e < begin[k + 1]; ++e) sum += val[e] * v[col[e]];
+      return sum;
+    }
+  };
+
+  /// P+ positive definite and x+, P+ finite, else error set.
+  bool check_result(const Vec& x, const Mat& p) {
+    if (!kalman_detail::all_finite(x) || !kalman_detail::all_finite(p)) {
+      error = "non-finite state or covariance after the update";
+      return false;
+    }
+    Mat factor = p;
+    if (!kalman_detail::cholesky_lower_in_place(factor, N)) {
+      error = "covariance P lost positive definiteness";
+      return false;
+    }
+    return true;
+  }
+
+  bool apply_sequential(Vec* x, Mat* p, const MVec& y, const MVec& h, const HMat& hj, const MVec& r) {
+    const int m = static_cast<int>(hj.rows());
+    const SparseRows nz(hj);
+    Gain u_all(N, m);         // u_k = P_{k-1} H_k^T, kept for the joint innovation variances
+    MVec s_seq(m);            // s_k
+    Mat& pm = *p;
+    Vec dx = Vec::Zero();     // x_{k-1} - x-
+    innovation = y - h;
+    innovation_variance.resize(m);
+    nis = 0.0;
+    double* const pd = pm.data();  // column-major: P(i, j) = pd[i + j N]
     for (int k = 0; k < m; ++k) {
-      nz_begin[k] = nnz;
-      for (int c = 0; c < N; ++c) {  // written always, kept if non-zero (no branch)
-        nz_col[nnz] = c;
-        nz_val[nnz] = hj(k, c);
-        nnz += hj(k, c) != 0.0;
+      auto u = u_all.col(k);
+      double* const ud = u.data();
+      // u = P H_k^T from P's lower triangle: P(i, c) = P(c, i) above the diagonal.
+      for (int i = 0; i < N; ++i) ud[i] = 0.0;
+      for (int e = nz.begin[k]; e < nz.begin[k + 1]; ++e) {
+        const int c = nz.col[e];
+        const double v = nz.val[e];
+        for (int i = 0; i < c; ++i) ud[i] += v * pd[c + i * N];
+        const double* col = pd + c * N;
+        for (int i = c; i < N; ++i) ud[i] += v * col[i];
+      }
+      const double hph = nz.dot(k, u);
+      const double s = hph + r[k];
+      if (!(s > 0.0) || !std::isfinite(s)) {
+        error = "innovation covariance S not positive definite";
+        mirror_lower_of(p);
+        return false;
+      }
+      double hph_prior = hph;  // H_k P- H_k^T
+      for (int i = 0; i < k; ++i) {
+        const double g = nz.dot(k, u_all.col(i));
+        hph_prior += g * g / s_seq[i];
+      }
+      innovation_variance[k] = hph_prior + r[k];
+      s_seq[k] = s;
+      const double nu = innovation[k] - nz.dot(k, dx);
+      nis += nu * nu / s;
+      dx.noalias() += (nu / s) * u;  // eq. 51
+      // P -= u u^T / s on and below the diagonal (eq. 52 for one row).
+      const double inv_s = 1.0 / s;
+      for (int j = 0; j < N; ++j) {
+        const double a = ud[j] * inv_s;
+        double* col = pd + j * N;
+        for (int i = j; i < N; ++i) col[i] -= a * ud[i];
       }
     }
-    nz_begin[m] = nnz;
+    *x += dx;
+    mirror_lower_of(p);
+    return check_result(*x, *p);
+  }
+
+  static void mirror_lower_of(Mat* p) { kalman_detail::mirror_lower(*p, N); }
+
+  bool apply_joint(Vec* x, Mat* p, const MVec& y, const MVec& h, const HMat& hj, const MVec& r) {
+    const int m = static_cast<int>(hj.rows());
+    const SparseRows nz(hj);
+    const auto& nz_col = nz.col;
+    const auto& nz_val = nz.val;
+    const auto& nz_begin = nz.begin;
     // [K, E] and [U, K] side by side: the Joseph form below is one product of the two.
     Wide ke(N, 2 * m), uk(N, 2 * m);
     auto u = uk.leftCols(m);
@@ -224,16 +336,7 @@ struct KalmanUpdate {
     nis = w.squaredNorm();
     x->noalias() += k * innovation;  // eq. 51
     kalman_detail::joseph_update(p, &ke, &uk, s);  // eq. 52
-    if (!kalman_detail::all_finite(*x) || !kalman_detail::all_finite(*p)) {
-      error = "non-finite state or covariance after the update";
-      return false;
-    }
-    Mat factor = *p;
-    if (!kalman_detail::cholesky_lower_in_place(factor, N)) {
-      error = "covariance P lost positive definiteness";
-      return false;
-    }
-    return true;
+    return check_result(*x, *p);
   }
 };
 

@@ -48,13 +48,15 @@ Mat7 ReducedModel::inverse_mass(const Vec4& dl) const {
   return m;
 }
 
-void ReducedModel::accelerations(const StateVec& x, ModelDerivatives* out, bool jacobians) const {
+void ReducedModel::accelerations(const StateVec& x, ModelDerivatives* out, bool jacobians,
+                                 bool dense_jacobian) const {
   const RideState s{x};
   const Vec4 dl = s.dl();
   const Mat7 minv = inverse_mass(dl);
   Vec7 q = p_.gravity_force;
   // d Q / d x, sparse: per corner, entries in dl_i, dl_dot_i, z_i, z_i_dot, zr_i, zr_i_dot.
-  Eigen::Matrix<double, 7, kStateSize> dq = Eigen::Matrix<double, 7, kStateSize>::Zero();
+  Eigen::Matrix<double, 7, kStateSize>& dq = out->force_jacobian;
+  if (jacobians) dq.setZero();
   for (int i = 0; i < 4; ++i) {
     const CornerModel& c = p_.corners[i];
     const int w = S::kWheel + i;
@@ -92,9 +94,8 @@ void ReducedModel::accelerations(const StateVec& x, ModelDerivatives* out, bool 
   }
   out->z_ddot = minv * q;  // eq. 12
   if (!jacobians) return;
-  out->z_ddot_jacobian = minv.lazyProduct(dq);
+  if (dense_jacobian) out->z_ddot_jacobian = minv.lazyProduct(dq);
   out->inverse_mass = minv;
-  out->force_jacobian = dq;
   // d M^-1 / d dl_i only touches row and column 3+i.
   for (int i = 0; i < 4; ++i) {
     const CornerModel& c = p_.corners[i];
@@ -107,7 +108,7 @@ void ReducedModel::accelerations(const StateVec& x, ModelDerivatives* out, bool 
       dminv_q[w] += g * q[k];
     }
     dminv_q[w] += c.inverse_mass_wheel.derivative(d) * q[w];
-    out->z_ddot_jacobian.col(S::kDl + i) += dminv_q;
+    if (dense_jacobian) out->z_ddot_jacobian.col(S::kDl + i) += dminv_q;
     out->inverse_mass_rate.col(i) = dminv_q;
   }
 }

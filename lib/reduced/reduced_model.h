@@ -102,8 +102,12 @@ class ReducedModel {
   /// M_r^-1 at the strut lengths dl [m].
   Mat7 inverse_mass(const Vec4& dl) const;
 
-  /// f_mb: z_ddot from the whole state (eqs. 12-13, 54). With `jacobians`, also d z_ddot / d x.
-  void accelerations(const StateVec& x, ModelDerivatives* out, bool jacobians = false) const;
+  /// f_mb: z_ddot from the whole state (eqs. 12-13, 54). With `jacobians`, also d z_ddot / d x:
+  /// its factors (inverse_mass, force_jacobian, inverse_mass_rate) always, and the dense 7 x 30
+  /// z_ddot_jacobian only with `dense_jacobian` (the estimator's time update uses the factors
+  /// alone; without it z_ddot_jacobian is left as it was).
+  void accelerations(const StateVec& x, ModelDerivatives* out, bool jacobians = false,
+                     bool dense_jacobian = true) const;
 
   /// f_c: dl_dot from z_dot and dl (eqs. 43-47, 55), or from z_dot and z (kConstraintGradient:
   /// dl_dot_i = grad f*_i . z_dot). With `jacobians`, also d dl_dot / d x. extent

@@ -1,9 +1,12 @@
 // The fast covariance updates against the plain dense formulas:
 //   measurement update  P+ = (I - K H) P (I - K H)^T + K R K^T,  K = P H^T (H P H^T + R)^-1
 //                       (and for an arbitrary K: the Joseph form itself)
+//   (both the sequential scalar rows, the default, and the joint Cholesky/Joseph form, and
+//   the two against each other over a long sequence)
 //   time update         P- = A P A^T + Q
 // on random symmetric positive definite P, to 1e-12 relative; P stays exactly symmetric; the
 // small Cholesky kernel against Eigen's; the filter is bit-for-bit deterministic.
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -54,7 +57,8 @@ typename KalmanUpdate<N>::HMat random_h(math::NormalStream& rng, int m) {
 double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
 
 template <int N>
-void expect_update_equals_dense_formula(int m, unsigned seed) {
+void expect_update_equals_dense_formula(int m, unsigned seed,
+                                        typename KalmanUpdate<N>::Method method = KalmanUpdate<N>::Method::kSequential) {
   math::NormalStream rng(seed);
   using KU = KalmanUpdate<N>;
   const Eigen::Matrix<double, N, N> p0 = random_spd<N>(rng);
@@ -80,6 +84,7 @@ void expect_update_equals_dense_formula(int m, unsigned seed) {
   Eigen::Matrix<double, N, 1> x = x0;
   Eigen::Matrix<double, N, N> p = p0;
   KU update;
+  update.method = method;
   ASSERT_TRUE(update.apply(&x, &p, y, hx, h, r)) << update.error;
   EXPECT_LT(max_abs(p - p_ref), 1e-12 * max_abs(p_ref)) << "N " << N << " m " << m;
   EXPECT_LT(max_abs(x - x_ref), 1e-12 * max_abs(x_ref)) << "N " << N << " m " << m;
@@ -92,14 +97,103 @@ void expect_update_equals_dense_formula(int m, unsigned seed) {
 TEST(CovarianceUpdate, JosephUpdateEqualsTheDenseFormula) {
   // The estimator's sizes (30 states, 13 and 17 rows), and odd ones for every edge of the
   // two-column, six-row blocking.
-  expect_update_equals_dense_formula<30>(13, 1);
-  expect_update_equals_dense_formula<30>(17, 2);
-  expect_update_equals_dense_formula<30>(20, 3);
-  expect_update_equals_dense_formula<30>(1, 4);
+  constexpr auto joint30 = KalmanUpdate<30>::Method::kJoint;
+  expect_update_equals_dense_formula<30>(13, 1, joint30);
+  expect_update_equals_dense_formula<30>(17, 2, joint30);
+  expect_update_equals_dense_formula<30>(20, 3, joint30);
+  expect_update_equals_dense_formula<30>(1, 4, joint30);
+  expect_update_equals_dense_formula<7>(5, 5, KalmanUpdate<7>::Method::kJoint);
+  expect_update_equals_dense_formula<7>(6, 6, KalmanUpdate<7>::Method::kJoint);
+  expect_update_equals_dense_formula<13>(4, 7, KalmanUpdate<13>::Method::kJoint);
+  expect_update_equals_dense_formula<2>(1, 8, KalmanUpdate<2>::Method::kJoint);
+}
+
+TEST(CovarianceUpdate, SequentialUpdateEqualsTheDenseFormula) {
+  // The same cases row by row: x+, P+, the joint innovation variances diag(H P- H^T) + r and
+  // nu^T S^-1 nu from the scalar steps.
+  for (int m : {13, 17, 20, 1, 2}) expect_update_equals_dense_formula<30>(m, 40 + m);
   expect_update_equals_dense_formula<7>(5, 5);
   expect_update_equals_dense_formula<7>(6, 6);
   expect_update_equals_dense_formula<13>(4, 7);
   expect_update_equals_dense_formula<2>(1, 8);
+}
+
+TEST(CovarianceUpdate, SequentialAndJointUpdatesAgreeToRoundOffOverAFilterLikeSequence) {
+  // Fifty updates of 17 rows in a row, each method on its own P and x (so their round-off
+  // compounds separately): they stay within 1e-11 relative of each other, and the sequential
+  // P stays exactly symmetric and positive definite.
+  math::NormalStream rng(77);
+  constexpr int N = 30;
+  using KU = KalmanUpdate<N>;
+  Eigen::Matrix<double, N, N> p_seq = random_spd<N>(rng, 1e-2), p_joint = p_seq;
+  Eigen::Matrix<double, N, 1> x_seq = Eigen::Matrix<double, N, 1>::Zero(), x_joint = x_seq;
+  double worst_p = 0.0, worst_x = 0.0;
+  for (int step = 0; step < 50; ++step) {
+    const int m = 17;
+    const typename KU::HMat h = random_h<N>(rng, m);
+    typename KU::MVec r(m), y(m), hx(m);
+    for (int i = 0; i < m; ++i) {
+      r[i] = 1e-3 * (0.1 + std::abs(rng.normal()));
+      y[i] = 0.1 * rng.normal();
+      hx[i] = 0.1 * rng.normal();
+    }
+    KU seq, joint;
+    joint.method = KU::Method::kJoint;
+    ASSERT_TRUE(seq.apply(&x_seq, &p_seq, y, hx, h, r)) << seq.error;
+    ASSERT_TRUE(joint.apply(&x_joint, &p_joint, y, hx, h, r)) << joint.error;
+    EXPECT_NEAR(seq.nis, joint.nis, 1e-10 * joint.nis) << "step " << step;
+    EXPECT_LT(max_abs(seq.innovation_variance - joint.innovation_variance),
+              1e-12 * max_abs(joint.innovation_variance));
+    worst_p = std::max(worst_p, max_abs(p_seq - p_joint) / max_abs(p_joint));
+    worst_x = std::max(worst_x, max_abs(x_seq - x_joint) / std::max(1e-300, max_abs(x_joint)));
+    EXPECT_TRUE(p_seq == p_seq.transpose());
+    // Keep P from collapsing to zero: a time update's worth of process noise.
+    p_seq += 1e-3 * Eigen::Matrix<double, N, N>::Identity();
+    p_joint += 1e-3 * Eigen::Matrix<double, N, N>::Identity();
+  }
+  EXPECT_LT(worst_p, 1e-11);
+  EXPECT_LT(worst_x, 1e-11);
+}
+
+TEST(CovarianceUpdate, SequentialUpdateSkipsAZeroRowAndRefusesANonPositiveVariance) {
+  // A masked row (H row zero, innovation zero: a sample not measured) changes nothing.
+  math::NormalStream rng(9);
+  constexpr int N = 30;
+  using KU = KalmanUpdate<N>;
+  const Eigen::Matrix<double, N, N> p0 = random_spd<N>(rng);
+  typename KU::HMat h = random_h<N>(rng, 3);
+  typename KU::MVec r(3), y(3), hx(3);
+  r << 0.5, 0.7, 0.9;
+  y << 0.3, -0.2, 0.1;
+  hx << 0.0, 0.0, 0.0;
+  Eigen::Matrix<double, N, 1> x_all = Eigen::Matrix<double, N, 1>::Zero(), x_two = x_all;
+  Eigen::Matrix<double, N, N> p_all = p0, p_two = p0;
+  typename KU::HMat h_masked = h;
+  h_masked.row(1).setZero();
+  typename KU::MVec y_masked = y;
+  y_masked[1] = hx[1];
+  KU a, b;
+  ASSERT_TRUE(a.apply(&x_two, &p_two, y_masked, hx, h_masked, r));
+  // The same as the two rows alone.
+  typename KU::HMat h2(2, N);
+  h2.row(0) = h.row(0);
+  h2.row(1) = h.row(2);
+  typename KU::MVec r2(2), y2(2), hx2(2);
+  r2 << r[0], r[2];
+  y2 << y[0], y[2];
+  hx2 << 0.0, 0.0;
+  ASSERT_TRUE(b.apply(&x_all, &p_all, y2, hx2, h2, r2));
+  EXPECT_LT(max_abs(p_two - p_all), 1e-14 * max_abs(p_all));
+  EXPECT_LT(max_abs(x_two - x_all), 1e-14 * max_abs(x_all));
+  EXPECT_DOUBLE_EQ(a.innovation_variance[1], r[1]);
+  // A negative R makes s <= 0 on a zero row: refused with the joint form's message.
+  typename KU::MVec r_bad = r;
+  r_bad[1] = -1.0;
+  Eigen::Matrix<double, N, 1> x = Eigen::Matrix<double, N, 1>::Zero();
+  Eigen::Matrix<double, N, N> p = p0;
+  KU c;
+  EXPECT_FALSE(c.apply(&x, &p, y_masked, hx, h_masked, r_bad));
+  EXPECT_EQ(c.error, "innovation covariance S not positive definite");
 }
 
 TEST(CovarianceUpdate, JosephFormHoldsForAnyGain) {

@@ -56,7 +56,8 @@ void evaluations(benchmark::State& state, const vehicle::VehicleParameters& vehi
 void BM_Evaluate(benchmark::State& state) {
   evaluations(state, paper_vehicle().parameters, static_cast<multibody::EvaluationLevel>(state.range(0)));
 }
-BENCHMARK(BM_Evaluate)->Arg(0)->Arg(1)->Arg(2)->ArgName("level")->Unit(benchmark::kMicrosecond);
+// level 0 kPosition, 1 kVelocity, 2 kDynamics (a right-hand side), 3 kSample (an output sample)
+BENCHMARK(BM_Evaluate)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->ArgName("level")->Unit(benchmark::kMicrosecond);
 
 /// One dynamics evaluation with (end_stops:1) or without (0) the stops, at the state of
 /// BM_Evaluate (stops free: the cost of the check) or with the FL wheel 9 cm up and the RR wheel
@@ -90,6 +91,8 @@ void reference_run(benchmark::State& state, const vehicle::VehicleParameters& ve
     const auto sensors = multibody::simulate_sensors(run.samples, settings.output_step, {}, kStandardGravity, 1);
     benchmark::DoNotOptimize(sensors.time.data());
     simulated += run.time_reached;
+    state.counters["steps"] = static_cast<double>(run.statistics.steps);
+    state.counters["rhs"] = static_cast<double>(run.statistics.rhs_evaluations);
   }
   state.counters["realtime_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
 }

@@ -132,6 +132,7 @@ struct Cvode {
   SUNContext context = nullptr;
   N_Vector y = nullptr;
   N_Vector abstol = nullptr;
+  N_Vector dky = nullptr;  ///< dy/dt from the interpolant at an output time
   SUNMatrix matrix = nullptr;
   SUNLinearSolver solver = nullptr;
   SUNNonlinearSolver fixed_point = nullptr;
@@ -141,6 +142,7 @@ struct Cvode {
     if (fixed_point) SUNNonlinSolFree(fixed_point);
     if (solver) SUNLinSolFree(solver);
     if (matrix) SUNMatDestroy(matrix);
+    if (dky) N_VDestroy(dky);
     if (abstol) N_VDestroy(abstol);
     if (y) N_VDestroy(y);
     if (context) SUNContext_Free(&context);
@@ -204,14 +206,20 @@ std::string explain_flag(int flag, const vehicle::SimulationSettings& settings) 
 }
 
 /// `deflections`: those of the state, or nullptr for a vehicle without tangential tyre forces.
+/// `z_ddot`: the accelerations from CVODE's interpolant at t (then the model is evaluated at
+/// EvaluationLevel::kSample: no R, M or Q), or nullptr for a full evaluation of z_ddot.
 TruthSample make_sample(const VehicleModel& model, VehicleData& data,
                         const vehicle::RoadInput& road, double t, const GenVec& z,
                         const GenVec& z_dot, const TyreDeflections* deflections,
-                        EvaluationStatus* status) {
+                        const double* z_ddot, EvaluationStatus* status) {
   TruthSample s;
   const auto in = road_at(road, t);
-  *status = deflections ? evaluate(model, data, z, z_dot, in, EvaluationLevel::kDynamics, deflections)
-                        : evaluate(model, data, z, z_dot, in);
+  const EvaluationLevel level = z_ddot ? EvaluationLevel::kSample : EvaluationLevel::kDynamics;
+  *status = evaluate(model, data, z, z_dot, in, level, deflections);
+  if (z_ddot) {
+    data.z_ddot = Eigen::Map<const GenVec>(z_ddot);
+    data.chassis_acceleration = data.z_ddot.segment<3>(Coord::kX);
+  }
   s.time = t;
   s.z = z;
   s.z_dot = z_dot;
@@ -294,7 +302,8 @@ SimulationResult simulate(const VehicleModel& model, const vehicle::RoadInput& r
   if (SUNContext_Create(nullptr, &cv.context) != 0) return fail("SUNContext_Create", CV_MEM_FAIL, 0);
   cv.y = N_VNew_Serial(n_state, cv.context);
   cv.abstol = N_VNew_Serial(n_state, cv.context);
-  if (!cv.y || !cv.abstol) return fail("N_VNew_Serial", CV_MEM_FAIL, 0);
+  cv.dky = N_VNew_Serial(n_state, cv.context);
+  if (!cv.y || !cv.abstol || !cv.dky) return fail("N_VNew_Serial", CV_MEM_FAIL, 0);
   double* yv = N_VGetArrayPointer(cv.y);
   double* av = N_VGetArrayPointer(cv.abstol);
   for (int k = 0; k < kDof; ++k) {
@@ -348,7 +357,7 @@ SimulationResult simulate(const VehicleModel& model, const vehicle::RoadInput& r
   result.samples.reserve(n_out + 1);
   EvaluationStatus status = EvaluationStatus::kOk;
   result.samples.push_back(
-      make_sample(model, data, road, 0.0, z0, z0_dot, sample_deflections(), &status));
+      make_sample(model, data, road, 0.0, z0, z0_dot, sample_deflections(), nullptr, &status));
   if (status != EvaluationStatus::kOk) {
     ctx.last_status = status;
     return fail("evaluation of the initial state", CV_RHSFUNC_FAIL, 0);
@@ -392,8 +401,22 @@ SimulationResult simulate(const VehicleModel& model, const vehicle::RoadInput& r
     }
     if (near(t, t_out, tol)) {
       const Eigen::Map<const GenVec> z(yv), z_dot(yv + kDof);
+      // z_ddot of the sample from the interpolant's derivative (CVodeGetDky, order 1) instead
+      // of a model evaluation with R, M and Q. Its error is about the local error over the step
+      // (tolerance / h), so it is used only after a step of order >= 2 no shorter than the
+      // output interval; after a restart (order 1, short steps), at a breakpoint (the road rate
+      // jumps there, and with it the tyre damping force) and at a contact transition the model
+      // is evaluated as before. docs/performance.md, "mbsim speed (issue 16)".
+      const double* z_ddot = nullptr;
+      int order = 0;
+      double last_step = 0.0;
+      if (!must_restart && !near(t, t_break, tol) &&
+          CVodeGetLastOrder(cv.memory, &order) == CV_SUCCESS && order >= 2 &&
+          CVodeGetLastStep(cv.memory, &last_step) == CV_SUCCESS &&
+          last_step >= settings.output_step && CVodeGetDky(cv.memory, t, 1, cv.dky) == CV_SUCCESS)
+        z_ddot = N_VGetArrayPointer(cv.dky) + kDof;
       result.samples.push_back(make_sample(model, data, road, t_out, z, z_dot,
-                                           sample_deflections(), &status));
+                                           sample_deflections(), z_ddot, &status));
       if (status != EvaluationStatus::kOk) {
         ctx.last_status = status;
         return fail("evaluation of an output sample", CV_RHSFUNC_FAIL, t);

@@ -55,6 +55,89 @@ Mat3 upright_basis(const CornerVec& x) {
   return e;
 }
 
+
+/// Elastic energy of a corner [J]: spring (eq. 7), end-stops if enabled, tyre (eq. 6).
+double elastic_energy(const vehicle::AxleParameters& axle, const CornerGeometry& g,
+                      const CornerState& cs) {
+  const double stretch = cs.strut_length - axle.spring_natural_length;
+  double e = 0.5 * axle.spring_stiffness * stretch * stretch;
+  if (axle.end_stops.enabled) e += axle.end_stops.energy(cs.strut_length, g.design_coordinates[I::kDl]);
+  const double deflection = axle.tyre_unloaded_radius - cs.loaded_radius;
+  if (deflection > 0.0) e += 0.5 * axle.tyre_stiffness * deflection * deflection;
+  return e;
+}
+
+/// The wheel's contact kinematics for the tangential tyre forces (tyre_horizontal.h): chassis
+/// yaw [rad], wheel-centre velocity v_W [m/s], upright angular velocity [rad/s], spin rate
+/// [rad/s], axle u (world).
+WheelContactKinematics contact_kinematics(double yaw, const Vec3& centre_velocity,
+                                          const Vec3& omega_up, double spin_rate, const Vec3& u,
+                                          const CornerState& cs) {
+  WheelContactKinematics wheel;
+  wheel.heading = Vec3(std::cos(yaw), std::sin(yaw), 0.0);
+  wheel.centre_velocity = centre_velocity;
+  wheel.upright_angular_velocity = omega_up;
+  wheel.spin_rate = spin_rate;
+  wheel.axle_planar = std::hypot(u.x(), u.y());
+  wheel.loaded_radius = cs.loaded_radius;
+  wheel.vertical_force = cs.tyre_force;
+  return wheel;
+}
+
+/// EvaluationLevel::kSample after the corners' velocity problems: the energies and the
+/// tangential tyre forces from the body velocities (x_dot), as evaluate() forms them from R at
+/// kDynamics. Kinetic energy: sum over the bodies of 1/2 m |v|^2 + 1/2 omega^T I omega, the
+/// quadratic form 1/2 z_dot^T M z_dot without forming M.
+void sample_bodies(const VehicleModel& model, VehicleData& data, const GenVec& z,
+                   const GenVec& z_dot, const Mat3& rot, const Vec3& omega,
+                   const TyreDeflections* deflections) {
+  const vehicle::VehicleParameters& par = model.parameters();
+  const double gravity = par.gravity;
+  const double yaw = z[Coord::kYaw];
+  double kinetic = 0.0, potential = 0.0;
+  {
+    const double mass = par.chassis.mass;
+    const Mat3 inertia = rot * par.chassis.moments.asDiagonal() * rot.transpose();
+    kinetic += 0.5 * mass * z_dot.segment<3>(Coord::kX).squaredNorm() + 0.5 * omega.dot(inertia * omega);
+    potential += mass * gravity * z[Coord::kZ];
+  }
+  for (int i = 0; i < kNumCorners; ++i) {
+    const CornerGeometry& g = model.corner(i);
+    CornerState& cs = data.corners[i];
+    const vehicle::AxleParameters& axle = par.axle(i);
+    const int zi = Coord::wheel_z(i);
+    const Vec3 v_w(cs.x_dot[I::kWx], cs.x_dot[I::kWy], z_dot[zi]);
+    const double mass = axle.suspension.mass + axle.wheel.mass;
+    kinetic += 0.5 * mass * v_w.squaredNorm();
+    potential += mass * gravity * z[zi];
+    // Upright: [omega]x = E_dot E^-1, omega = 1/2 sum_k (row k of E^-1) x (column k of E_dot).
+    const Mat3 e = upright_basis(cs.x);
+    const Mat3 e_inv = e.inverse();
+    const Mat3 e_dot = upright_basis(cs.x_dot);
+    Vec3 omega_up = Vec3::Zero();
+    for (int k = 0; k < 3; ++k) omega_up += 0.5 * e_inv.row(k).transpose().cross(e_dot.col(k));
+    const Mat3 rot_up = e * g.design_upright_basis.inverse();
+    const Mat3 inertia_up = rot_up * axle.suspension.moments.asDiagonal() * rot_up.transpose();
+    kinetic += 0.5 * omega_up.dot(inertia_up * omega_up);
+    // Wheel: omega_w = omega_up + spin_rate u, axisymmetric about u.
+    const Vec3 u = cs.x.segment<3>(I::kU);
+    const double spin_rate = z_dot[Coord::spin(i)];
+    const Vec3 omega_wheel = omega_up + spin_rate * u;
+    const double i_t = axle.wheel.moments.x(), i_s = axle.wheel.moments.y();
+    const Mat3 inertia_wheel = i_t * Mat3::Identity() + (i_s - i_t) * u * u.transpose();
+    kinetic += 0.5 * omega_wheel.dot(inertia_wheel * omega_wheel);
+    potential += elastic_energy(axle, g, cs);
+    if (axle.tyre_horizontal.active()) {
+      const WheelContactKinematics wheel = contact_kinematics(yaw, v_w, omega_up, spin_rate, u, cs);
+      const Vec2 d = deflections ? (*deflections)[i] : Vec2::Zero();
+      cs.horizontal = tyre_horizontal_force(axle.tyre_horizontal, axle.tyre_unloaded_radius, wheel, d);
+      potential += cs.horizontal.energy;
+    }
+  }
+  data.kinetic_energy = kinetic;
+  data.potential_energy = potential;
+}
+
 }  // namespace
 
 const char* to_string(EvaluationStatus status) {
@@ -129,6 +212,7 @@ EvaluationStatus evaluate(const VehicleModel& model, VehicleData& data, const Ge
   data.constraint_residual = 0.0;
 
   // Steps 1-3 of the workflow, corner by corner.
+  Eigen::Matrix<double, kCornerDriving, 1> p_ddot_bias;
   for (int i = 0; i < kNumCorners; ++i) {
     const CornerGeometry& g = model.corner(i);
     CornerState& cs = data.corners[i];
@@ -162,28 +246,35 @@ EvaluationStatus evaluate(const VehicleModel& model, VehicleData& data, const Ge
 
     // Velocity problem: p_dot = P_z z_dot, Phi_x x_dot = -Phi_p p_dot. P_z is non-zero only in
     // the chassis columns (chassis point k moves with r_dot - [arm_k]x T eta_dot) and in the
-    // corner's own z_i column, so Phi_p P_z is formed block by block for those 7 columns.
+    // corner's own z_i column, so Phi_p P_z is formed block by block for those 7 columns. An
+    // output sample (kSample) needs x_dot only: one solve instead of R's seven columns.
+    const bool need_r = level != EvaluationLevel::kSample;
     Eigen::Matrix<double, kCornerCoords, 7> phi_p_pz;
-    phi_p_pz.setZero();
-    Eigen::Matrix<double, kCornerDriving, 1> p_ddot_bias;
+    if (need_r) phi_p_pz.setZero();
     DrivingVec p_dot;
     const Vec3 r_dot = z_dot.segment<3>(Coord::kX);
     for (int k = 0; k < 6; ++k) {
       const Vec3 arm = rot * g.chassis_points[k];  // from the CG to the point, world axes
-      const auto block = data.phi_p.middleCols<3>(3 * k);
-      phi_p_pz.leftCols<3>() += block;
-      phi_p_pz.middleCols<3>(3).noalias() -= block.lazyProduct(skew(arm) * t_map);
+      if (need_r) {
+        const auto block = data.phi_p.middleCols<3>(3 * k);
+        phi_p_pz.leftCols<3>() += block;
+        phi_p_pz.middleCols<3>(3).noalias() -= block.lazyProduct(skew(arm) * t_map);
+        p_ddot_bias.segment<3>(3 * k) = alpha_bias.cross(arm) + omega.cross(omega.cross(arm));
+      }
       p_dot.segment<3>(3 * k) = r_dot + omega.cross(arm);
-      p_ddot_bias.segment<3>(3 * k) = alpha_bias.cross(arm) + omega.cross(omega.cross(arm));
     }
-    phi_p_pz.col(6) = data.phi_p.col(DrivingIndex::kWz);
     p_dot[DrivingIndex::kWz] = z_dot[Coord::wheel_z(i)];
-    p_ddot_bias[DrivingIndex::kWz] = 0.0;
-    const Eigen::Matrix<double, kCornerCoords, 7> r7 = -lu.solve(phi_p_pz);
-    cs.r.setZero();
-    cs.r.leftCols<6>() = r7.leftCols<6>();
-    cs.r.col(Coord::wheel_z(i)) = r7.col(6);
-    cs.x_dot = cs.r * z_dot;
+    if (need_r) {
+      phi_p_pz.col(6) = data.phi_p.col(DrivingIndex::kWz);
+      p_ddot_bias[DrivingIndex::kWz] = 0.0;
+      const Eigen::Matrix<double, kCornerCoords, 7> r7 = -lu.solve(phi_p_pz);
+      cs.r.setZero();
+      cs.r.leftCols<6>() = r7.leftCols<6>();
+      cs.r.col(Coord::wheel_z(i)) = r7.col(6);
+      cs.x_dot = cs.r * z_dot;
+    } else {
+      cs.x_dot = -lu.solve(data.phi_p.lazyProduct(p_dot));
+    }
     cs.strut_rate = cs.x_dot[I::kDl];
     cs.strut_force = -axle.spring_stiffness * (cs.strut_length - axle.spring_natural_length) -
                      axle.spring_damping * cs.strut_rate;
@@ -195,11 +286,15 @@ EvaluationStatus evaluate(const VehicleModel& model, VehicleData& data, const Ge
     cs.contact_function =
         vehicle::tyre_contact_function(axle, cs.loaded_radius, road[i].rate, z_dot[Coord::wheel_z(i)]);
     cs.tyre_force = std::max(0.0, cs.contact_function);
-    if (level == EvaluationLevel::kVelocity) continue;
+    if (level != EvaluationLevel::kDynamics) continue;
 
     // Acceleration problem with z_ddot = 0.
     const CornerVec gamma = corner_acceleration_bias(g, x, p, cs.x_dot, p_dot);
     cs.x_ddot_bias = -lu.solve(data.phi_p * p_ddot_bias + gamma);
+  }
+  if (level == EvaluationLevel::kSample) {
+    sample_bodies(model, data, z, z_dot, rot, omega, deflections);
+    return EvaluationStatus::kOk;
   }
   if (level != EvaluationLevel::kDynamics) return EvaluationStatus::kOk;
 
@@ -287,25 +382,14 @@ EvaluationStatus evaluate(const VehicleModel& model, VehicleData& data, const Ge
     // Strut on the dl coordinate (eq. 7), tyre on z_i (eq. 6).
     data.force_strut.noalias() += cs.strut_force * cs.r.row(I::kDl).transpose();
     data.force_tyre[zi] += cs.tyre_force;
-    const double stretch = cs.strut_length - axle.spring_natural_length;
-    potential += 0.5 * axle.spring_stiffness * stretch * stretch;
-    if (axle.end_stops.enabled)
-      potential += axle.end_stops.energy(cs.strut_length, g.design_coordinates[I::kDl]);
-    const double deflection = axle.tyre_unloaded_radius - cs.loaded_radius;
-    if (deflection > 0.0) potential += 0.5 * axle.tyre_stiffness * deflection * deflection;
+    potential += elastic_energy(axle, g, cs);
 
     // Tangential tyre force at the contact point C = W - r_l e_z (tyre_horizontal.h):
     // v_C = v_W + r_l [e_z]x omega_up - r_l n spin_rate e_x, so
     // Q = v_w^T F + r_l w_up^T (F x e_z) - r_l n F_x on the spin coordinate.
     if (axle.tyre_horizontal.active()) {
-      WheelContactKinematics wheel;
-      wheel.heading = Vec3(std::cos(yaw), std::sin(yaw), 0.0);
-      wheel.centre_velocity = v_w * z_dot;
-      wheel.upright_angular_velocity = omega_up;
-      wheel.spin_rate = z_dot[Coord::spin(i)];
-      wheel.axle_planar = std::hypot(u.x(), u.y());
-      wheel.loaded_radius = cs.loaded_radius;
-      wheel.vertical_force = cs.tyre_force;
+      const WheelContactKinematics wheel =
+          contact_kinematics(yaw, v_w * z_dot, omega_up, z_dot[Coord::spin(i)], u, cs);
       const Vec2 d = deflections ? (*deflections)[i] : Vec2::Zero();
       cs.horizontal = tyre_horizontal_force(axle.tyre_horizontal, axle.tyre_unloaded_radius, wheel, d);
       const Vec3& f = cs.horizontal.force_world;

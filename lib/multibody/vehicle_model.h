@@ -132,6 +132,12 @@ enum class EvaluationLevel {
   kPosition,  ///< position problem only (CornerState::x, strut_length, residual)
   kVelocity,  ///< + velocity problem (R, x_dot, strut_rate)
   kDynamics,  ///< + acceleration problem, M, Q, z_ddot, forces and energies
+  /// What an output sample needs, without R, M, Q or z_ddot: position problem, x_dot by one
+  /// velocity solve (Phi_x x_dot = -Phi_p p_dot), strut and tyre forces, the tangential tyre
+  /// forces, chassis angular velocity and the energies (kinetic from the body velocities, the
+  /// same quadratic form as 1/2 z_dot^T M z_dot). CornerState::r, x_ddot_bias and the
+  /// VehicleData matrices, forces and z_ddot keep their previous values.
+  kSample,
 };
 
 enum class EvaluationStatus { kOk, kPositionProblemFailed, kMassMatrixSingular, kNonFinite };

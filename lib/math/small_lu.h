@@ -55,17 +55,14 @@ class SmallLu {
     constexpr int C = Derived::ColsAtCompileTime;
     Eigen::Matrix<double, N, C> x(N, b.cols());
     for (int i = 0; i < N; ++i) x.row(i) = b.row(perm_[i]);
-    for (int c = 0; c < x.cols(); ++c) {
-      for (int i = 1; i < N; ++i) {
-        double s = x(i, c);
-        for (int j = 0; j < i; ++j) s -= lu_(i, j) * x(j, c);
-        x(i, c) = s;
-      }
-      for (int i = N - 1; i >= 0; --i) {
-        double s = x(i, c);
-        for (int j = i + 1; j < N; ++j) s -= lu_(i, j) * x(j, c);
-        x(i, c) = s / lu_(i, i);
-      }
+    // Row updates across all columns at once: each entry sees the same operations in the same
+    // order as a column-by-column substitution (so the same bits), but the columns' dependency
+    // chains interleave instead of running one after the other.
+    for (int i = 1; i < N; ++i)
+      for (int j = 0; j < i; ++j) x.row(i) -= lu_(i, j) * x.row(j);
+    for (int i = N - 1; i >= 0; --i) {
+      for (int j = i + 1; j < N; ++j) x.row(i) -= lu_(i, j) * x.row(j);
+      x.row(i) /= lu_(i, i);
     }
     return x;
   }

@@ -17,18 +17,6 @@ Vec3 wheel_centre(const CornerVec& x, const DrivingVec& p) {
 
 }  // namespace
 
-bool CornerLu::compute(const CornerJac& phi_x) {
-  Eigen::Matrix<double, kReduced, kReduced> j11;
-  for (int r = 0; r < kReduced; ++r)
-    for (int c = 0; c < kReduced; ++c) j11(r, c) = phi_x(kRows1[r], kCols1[c]);
-  for (int r = 0; r < 5; ++r)
-    for (int c = 0; c < kReduced; ++c) coupling_(r, c) = phi_x(kRows2[r], kCols1[c]);
-  strut_row_ = phi_x.block<1, 3>(17, I::kS).transpose();
-  dl_entry_ = phi_x(17, I::kDl);
-  valid_ = lu_.compute(j11) && dl_entry_ != 0.0 && std::isfinite(dl_entry_);
-  return valid_;
-}
-
 CornerGeometry CornerGeometry::from_hardpoints(const vehicle::Hardpoints& h) {
   CornerGeometry g;
   g.chassis_points = {h.lca_front, h.lca_rear, h.uca_front, h.uca_rear, h.tierod_inner,

@@ -46,6 +46,7 @@ using CornerVec = Eigen::Matrix<double, kCornerCoords, 1>;
 using CornerJac = Eigen::Matrix<double, kCornerCoords, kCornerCoords>;
 using DrivingVec = Eigen::Matrix<double, kCornerDriving, 1>;
 using DrivingJac = Eigen::Matrix<double, kCornerCoords, kCornerDriving>;
+using CornerLu = math::SmallLu<kCornerCoords>;  ///< factorisation of Phi_x
 
 /// Indices into the dependent-coordinate vector x.
 struct CornerIndex {
@@ -54,51 +55,6 @@ struct CornerIndex {
 /// Indices into the driving vector p.
 struct DrivingIndex {
   static constexpr int kF1 = 0, kF2 = 3, kF3 = 6, kF4 = 9, kT = 12, kU = 15, kWz = 18;
-};
-
-/// Factorisation of Phi_x (18x18) that uses its block structure. The 12 constraints
-/// 0, 1, 5-12, 15, 16 involve only A, B, C and u (12 coordinates): they form a 12x12 block J11,
-/// factorised by LU with partial pivoting. The other six are linear in S, W_x, W_y and dl with a
-/// triangular (nearly unit) block: rows 2-4 give S, rows 13 and 14 give W_x and W_y, row 17 then
-/// gives dl. So Phi_x x = b is solved as a 12x12 system and six substitutions instead of an
-/// 18x18 LU (the elimination of the linear constraints, docs/performance.md).
-class CornerLu {
- public:
-  /// Factorises phi_x (of corner_constraint_jacobians). Returns false if J11 is singular or the
-  /// dl entry of row 17 is zero or not finite.
-  bool compute(const CornerJac& phi_x);
-  bool valid() const { return valid_; }
-
-  /// Solves Phi_x X = B (B: 18 rows, any fixed number of columns).
-  template <typename Derived>
-  Eigen::Matrix<double, kCornerCoords, Derived::ColsAtCompileTime> solve(
-      const Eigen::MatrixBase<Derived>& b) const {
-    constexpr int C = Derived::ColsAtCompileTime;
-    const Eigen::Matrix<double, kCornerCoords, C> rhs = b;  // evaluated once (b may be a product)
-    Eigen::Matrix<double, kReduced, C> b1(kReduced, b.cols());
-    for (int k = 0; k < kReduced; ++k) b1.row(k) = rhs.row(kRows1[k]);
-    const Eigen::Matrix<double, kReduced, C> y = lu_.solve(b1);
-    Eigen::Matrix<double, kCornerCoords, C> x(kCornerCoords, b.cols());
-    for (int k = 0; k < kReduced; ++k) x.row(kCols1[k]) = y.row(k);
-    // Rows 2-4 (S), 13 (W_x), 14 (W_y): unit entries on their own coordinate.
-    for (int k = 0; k < 5; ++k) x.row(kCols2[k]) = rhs.row(kRows2[k]) - coupling_.row(k) * y;
-    // Row 17: (S - U)/l_d on S, -dl/l_d on dl.
-    x.row(CornerIndex::kDl) =
-        (rhs.row(17) - strut_row_.transpose() * x.template middleRows<3>(CornerIndex::kS)) / dl_entry_;
-    return x;
-  }
-
- private:
-  static constexpr int kReduced = 12;
-  static constexpr int kRows1[kReduced] = {0, 1, 5, 6, 7, 8, 9, 10, 11, 12, 15, 16};
-  static constexpr int kCols1[kReduced] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 13, 14};
-  static constexpr int kRows2[5] = {2, 3, 4, 13, 14};
-  static constexpr int kCols2[5] = {9, 10, 11, 15, 16};
-  math::SmallLu<kReduced> lu_;
-  Eigen::Matrix<double, 5, kReduced> coupling_;  ///< rows 2-4, 13, 14 of Phi_x in A, B, C, u
-  Vec3 strut_row_ = Vec3::Zero();                ///< row 17 of Phi_x in S
-  double dl_entry_ = 1;                          ///< row 17 of Phi_x in dl
-  bool valid_ = false;
 };
 
 /// Constant geometry of one corner, derived once from the design hardpoints (frame B).

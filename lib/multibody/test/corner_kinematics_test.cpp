@@ -1,10 +1,6 @@
 #include "multibody/corner_kinematics.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
-
-#include <Eigen/LU>
 
 #include "math/test/jacobian_expect.h"
 #include "multibody/vehicle_model.h"
@@ -97,31 +93,6 @@ TEST_P(CornerKinematics, PositionProblemConvergesFromAPerturbedStart) {
   EXPECT_LE(solve.iterations, 8);
   EXPECT_LT(corner_constraints(geometry(), x, p).cwiseAbs().maxCoeff(), kResidualTol);
   EXPECT_LT(x[CornerIndex::kDl], geometry().design_strut_length);  // bump travel shortens the strut
-}
-
-// The structured factorisation (12x12 block plus substitutions for S, W_x, W_y, dl) solves
-// Phi_x X = B like a dense LU, at design and 4 cm into bump travel, for one and seven columns.
-TEST_P(CornerKinematics, StructuredFactorisationSolvesLikeADenseLu) {
-  for (double travel : {0.0, 0.04}) {
-    DrivingVec p = design_driving();
-    p[DrivingIndex::kWz] += travel;
-    CornerVec x = geometry().design_coordinates;
-    CornerLu lu;
-    CornerJac phi_x;
-    DrivingJac phi_p;
-    ASSERT_TRUE(solve_corner_position(geometry(), p, &x, &lu, &phi_x, &phi_p).converged);
-    ASSERT_TRUE(lu.valid());
-    const Eigen::PartialPivLU<Eigen::MatrixXd> dense(Eigen::MatrixXd(phi_x));
-    Eigen::Matrix<double, kCornerCoords, 7> b;
-    for (int r = 0; r < kCornerCoords; ++r)
-      for (int c = 0; c < 7; ++c) b(r, c) = std::sin(1.0 + r + 7.0 * c);  // every entry non-zero
-    const Eigen::MatrixXd expected = dense.solve(Eigen::MatrixXd(b));
-    const Eigen::Matrix<double, kCornerCoords, 7> got = lu.solve(b);
-    EXPECT_LT((got - expected).cwiseAbs().maxCoeff(), 1e-10 * expected.cwiseAbs().maxCoeff());
-    const CornerVec one = lu.solve(b.col(3));
-    EXPECT_LT((one - expected.col(3)).cwiseAbs().maxCoeff(), 1e-10 * expected.cwiseAbs().maxCoeff());
-    EXPECT_LT((phi_x * got - b).cwiseAbs().maxCoeff(), 1e-10);
-  }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllCorners, CornerKinematics, ::testing::Values(0, 1, 2, 3),

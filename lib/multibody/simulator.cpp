@@ -205,41 +205,17 @@ std::string explain_flag(int flag, const vehicle::SimulationSettings& settings) 
   }
 }
 
-/// True if a strut with enabled end-stops is in contact with one, or reaches its contact
-/// length within `reach` [s] at its present rate (data: an evaluation at kVelocity or above).
-bool near_end_stop(const VehicleModel& model, const VehicleData& data, double reach) {
-  for (int i = 0; i < vehicle::kNumCorners; ++i) {
-    const vehicle::EndStops& stops = model.parameters().axle(i).end_stops;
-    if (!stops.enabled) continue;
-    const CornerState& cs = data.corners[i];
-    const double design = model.corner(i).design_coordinates[CornerIndex::kDl];
-    const double travel = std::abs(cs.strut_rate) * reach;
-    if (cs.strut_length - travel <= design - stops.bump.clearance ||
-        cs.strut_length + travel >= design + stops.rebound.clearance)
-      return true;
-  }
-  return false;
-}
-
 /// `deflections`: those of the state, or nullptr for a vehicle without tangential tyre forces.
 /// `z_ddot`: the accelerations from CVODE's interpolant at t (then the model is evaluated at
 /// EvaluationLevel::kSample: no R, M or Q), or nullptr for a full evaluation of z_ddot.
-/// `end_stop_reach` [s]: with z_ddot, a strut that reaches an end-stop's contact within this time
-/// at its present rate makes it a full evaluation all the same.
 TruthSample make_sample(const VehicleModel& model, VehicleData& data,
                         const vehicle::RoadInput& road, double t, const GenVec& z,
                         const GenVec& z_dot, const TyreDeflections* deflections,
-                        const double* z_ddot, double end_stop_reach, EvaluationStatus* status) {
+                        const double* z_ddot, EvaluationStatus* status) {
   TruthSample s;
   const auto in = road_at(road, t);
   const EvaluationLevel level = z_ddot ? EvaluationLevel::kSample : EvaluationLevel::kDynamics;
   *status = evaluate(model, data, z, z_dot, in, level, deflections);
-  // The end-stop force has a kink at contact that no root stops the integrator at: within a step
-  // of it the interpolant's derivative is poor, so the model gives z_ddot there.
-  if (z_ddot && *status == EvaluationStatus::kOk && near_end_stop(model, data, end_stop_reach)) {
-    z_ddot = nullptr;
-    *status = evaluate(model, data, z, z_dot, in, EvaluationLevel::kDynamics, deflections);
-  }
   if (z_ddot) {
     data.z_ddot = Eigen::Map<const GenVec>(z_ddot);
     data.chassis_acceleration = data.z_ddot.segment<3>(Coord::kX);
@@ -381,7 +357,7 @@ SimulationResult simulate(const VehicleModel& model, const vehicle::RoadInput& r
   result.samples.reserve(n_out + 1);
   EvaluationStatus status = EvaluationStatus::kOk;
   result.samples.push_back(
-      make_sample(model, data, road, 0.0, z0, z0_dot, sample_deflections(), nullptr, 0.0, &status));
+      make_sample(model, data, road, 0.0, z0, z0_dot, sample_deflections(), nullptr, &status));
   if (status != EvaluationStatus::kOk) {
     ctx.last_status = status;
     return fail("evaluation of the initial state", CV_RHSFUNC_FAIL, 0);
@@ -440,7 +416,7 @@ SimulationResult simulate(const VehicleModel& model, const vehicle::RoadInput& r
           last_step >= settings.output_step && CVodeGetDky(cv.memory, t, 1, cv.dky) == CV_SUCCESS)
         z_ddot = N_VGetArrayPointer(cv.dky) + kDof;
       result.samples.push_back(make_sample(model, data, road, t_out, z, z_dot,
-                                           sample_deflections(), z_ddot, 2.0 * last_step, &status));
+                                           sample_deflections(), z_ddot, &status));
       if (status != EvaluationStatus::kOk) {
         ctx.last_status = status;
         return fail("evaluation of an output sample", CV_RHSFUNC_FAIL, t);

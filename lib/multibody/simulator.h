@@ -4,7 +4,9 @@
 // State y = [z_ref (14), z_ref_dot (14)], and with tangential tyre forces on either axle
 // (vehicle::VehicleParameters::has_horizontal_tyres, multibody/tyre_horizontal.h) the contact-patch
 // deflections [d_x, d_y] of FL, FR, RL, RR (8, m; zero at the start; a corner without them keeps
-// zero). Output every settings.output_step exactly (t = k dt).
+// zero). Output every settings.output_step exactly (t = k dt): z, z_dot from CVODE's interpolant;
+// z_ddot from its derivative after a step of order >= 2 no shorter than output_step (else, and at
+// breakpoints and contact transitions, from a full model evaluation); docs/model.md.
 // The integrator stops at every breakpoint of the road input (dz_r/dt jumps there) and locates
 // each tyre's contact transitions by root finding on K_t (r_u - r_l) + B_t (z_r_dot - z_i_dot);
 // it restarts (CVodeReInit) at each of them, so no step straddles a kink of the force law.

@@ -1,5 +1,8 @@
 #include "multibody/simulator.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "paper_vehicle.h"
@@ -13,6 +16,41 @@ constexpr double kSymmetryTol = 1e-12;    // round-off level for roll [rad], y [
 
 vehicle::Scenario bump(double speed, double height, vehicle::ObstacleSide side, double duration) {
   return testing::bump_scenario(speed, height, side, 0.3, duration);
+}
+
+TEST(Simulator, OutputSamplesAgreeWithAFullEvaluationAtTheirState) {
+  // The samples take z_ddot from CVODE's interpolant where its steps allow, and the rest from an
+  // EvaluationLevel::kSample evaluation (no R, M, Q). At each sample's (z, z_dot) a full
+  // evaluation must give the same strut rates, forces and energy to round-off, and z_ddot to
+  // about the local error over a step (measured: <= 6.6e-4 m/s^2 over the 72 paper runs, with
+  // |z_ddot| up to 205 m/s^2).
+  const VehicleModel model(testing::paper_vehicle());
+  const vehicle::Scenario s = bump(10.0, 0.10, vehicle::ObstacleSide::kLeft, 1.5);
+  const SimulationResult run = simulate_scenario(model, s, {});
+  ASSERT_TRUE(run.ok) << run.error;
+  const vehicle::RoadInput road(s, model.parameters().wheelbase());
+  VehicleData data(model);
+  double z_ddot_diff = 0.0, z_ddot_max = 0.0, energy_diff = 0.0, rate_diff = 0.0, force_diff = 0.0;
+  for (const TruthSample& sample : run.samples) {
+    std::array<vehicle::ContactInput, vehicle::kNumCorners> in;
+    for (int i = 0; i < vehicle::kNumCorners; ++i) in[i] = road.at(i, sample.time);
+    ASSERT_EQ(evaluate(model, data, sample.z, sample.z_dot, in), EvaluationStatus::kOk);
+    z_ddot_diff = std::max(z_ddot_diff, (data.z_ddot - sample.z_ddot).cwiseAbs().maxCoeff());
+    z_ddot_max = std::max(z_ddot_max, data.z_ddot.cwiseAbs().maxCoeff());
+    const double energy = data.kinetic_energy + data.potential_energy;
+    energy_diff = std::max(energy_diff, std::abs(energy - sample.energy) / std::abs(energy));
+    for (int i = 0; i < vehicle::kNumCorners; ++i) {
+      rate_diff = std::max(rate_diff, std::abs(data.corners[i].strut_rate - sample.strut_rate[i]));
+      force_diff = std::max(force_diff, std::abs(data.corners[i].strut_force - sample.strut_force[i]));
+    }
+  }
+  RecordProperty("max_z_ddot_difference", std::to_string(z_ddot_diff));
+  EXPECT_GT(z_ddot_max, 10.0);  // the bump excites the wheel: a meaningful comparison
+  EXPECT_LT(z_ddot_diff, 2e-3);
+  EXPECT_GT(z_ddot_diff, 0.0);  // the interpolant is in use (a full evaluation would agree exactly)
+  EXPECT_LT(energy_diff, 1e-12);
+  EXPECT_LT(rate_diff, 1e-12);
+  EXPECT_LT(force_diff, 1e-8);
 }
 
 TEST(Simulator, EnergyIsConservedWithoutDamping) {

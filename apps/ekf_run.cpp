@@ -259,6 +259,10 @@ int main(int argc, char** argv) {
       if (!r.ok) {
         std::printf("FAILED %s %s: %s\n", r.estimator.c_str(), r.id.c_str(), r.error.c_str());
         std::cerr << "ekf-run: FAILED " << r.estimator << " " << r.id << ": " << r.error << "\n";
+      } else if (r.restarts > 0) {  // estimated, with divergence recoveries (docs/estimator.md)
+        std::printf("RESTARTED %s %s: %zu restart%s of the filter, the first at t = %.4f s (%s)\n", r.estimator.c_str(),
+                    r.id.c_str(), r.restarts, r.restarts == 1 ? "" : "s", r.first_restart_time,
+                    r.first_restart_error.c_str());
       }
     return summary.failed() == 0 ? 0 : apps::kExitRunFailed;
   };

@@ -31,6 +31,7 @@ FilterVariant filter_variant(const std::string& name) {
     v.zr_gate = 0.02;
     v.hold_airborne_road = true;
     v.gradient_extent = 2.5;
+    v.restart_on_failure = true;
     return v;
   }
   throw std::invalid_argument("unknown estimator variant '" + name + "' (expected paper or ridesense)");
@@ -266,6 +267,12 @@ Ekf::Ekf(const reduced::ReducedModel& model, EkfSettings settings)
 
 bool Ekf::predict() { return predict(s_.time_step); }
 
+void Ekf::restart() {
+  x_ = s_.initial_state;
+  p_ = 0.5 * (s_.initial_covariance + s_.initial_covariance.transpose());
+  error_.clear();
+}
+
 bool Ekf::predict(double dt) {
   RIDESENSE_DEMAND(dt > 0.0 && dt <= s_.time_step,
                    "Ekf::predict: step " + std::to_string(dt) + " s outside (0, time_step]");
@@ -322,6 +329,8 @@ UpdateResult Ekf::update(const MeasVec& y) {
     if (changed) r_used = &gated_variance_;
   }
   KalmanUpdate<kN> kalman;
+  for (int k = 0; k < s_.measurements.size(); ++k)
+    if (is_sensor_row(s_.measurements.rows[k].component)) kalman.subset |= 1u << k;
   if (!kalman.apply(&x_, &p_, y_in, h, hj, *r_used)) {
     char b[240];
     std::snprintf(b, sizeof b, "%s at t = %.4f s (min diag P = %.3e, max |P| = %.3e)",
@@ -333,7 +342,25 @@ UpdateResult Ekf::update(const MeasVec& y) {
   r.innovation = kalman.innovation;
   r.innovation_variance = kalman.innovation_variance;
   r.nis = kalman.nis;
+  r.sensor_nis = kalman.subset_nis;
+  r.sensor_rows = kalman.subset_rows;
   return r;
+}
+
+bool is_sensor_row(Component component) {
+  switch (component) {
+    case Component::kAccelerometerLateral:
+    case Component::kAccelerometerVertical:
+    case Component::kGyroscopeRoll:
+    case Component::kGyroscopePitch:
+    case Component::kDeflection:
+      return true;
+    case Component::kCentreOfGravityDummy:
+    case Component::kConstraint:
+    case Component::kContactDummy:
+      return false;
+  }
+  return false;
 }
 
 }  // namespace ridesense::estimation

@@ -28,39 +28,13 @@
 #include <Eigen/Core>
 
 #include "estimation/measurement.h"
+#include "estimation/sparse_rows.h"
 #include "math/types.h"
 #include "reduced/reduced_model.h"
 
 namespace ridesense::estimation {
 
 using StateMat = Eigen::Matrix<double, reduced::kStateSize, reduced::kStateSize>;
-
-/// The non-zero entries of a small Rows x Cols matrix, row by row: row r holds the entries
-/// [begin[r], begin[r + 1]) of col and value, in increasing column. Fixed storage: nothing is
-/// allocated in the filter's loop.
-template <int Rows, int Cols>
-struct SparseRows {
-  std::array<int, Rows + 1> begin{};
-  std::array<int, Rows * Cols> col;
-  std::array<double, Rows * Cols> value;
-
-  template <class Derived>
-  void assign(const Eigen::MatrixBase<Derived>& m) {
-    static_assert(Derived::RowsAtCompileTime == Rows && Derived::ColsAtCompileTime == Cols,
-                  "SparseRows: size mismatch");
-    int n = 0;
-    for (int r = 0; r < Rows; ++r) {
-      begin[r] = n;
-      for (int c = 0; c < Cols; ++c) {  // written always, kept if non-zero (no branch)
-        col[n] = c;
-        value[n] = m(r, c);
-        n += m(r, c) != 0.0;
-      }
-    }
-    begin[Rows] = n;
-  }
-  int nonzeros() const { return begin[Rows]; }
-};
 
 /// The factors of the distinct rows of A (see propagate_covariance), filled by propagate():
 /// z_dot rows I + dt (M^-1 D + C), D = dQ/dx the sparse force Jacobian (7 x 30, about 48
@@ -112,17 +86,24 @@ struct FilterVariant {
   /// (kConstraintGradient) and in the constraint rows h^c alike, so a state far outside the fit
   /// follows one linear continuation of f*, not the quadratic's; 0 = the fitted quadratic.
   double gradient_extent = 0.0;
+  /// Divergence recovery: when a time or measurement update fails (a non-finite state, S or P
+  /// not positive definite), run_filter restarts the filter at that time from the initial state
+  /// and covariance (EkfSettings, as at t = 0) instead of stopping the run, and records the
+  /// restart (FilterOutput::restart_time, restart_error); false = the run stops there.
+  bool restart_on_failure = false;
 
   /// Every field equal (the one list of the fields to compare).
   bool operator==(const FilterVariant& o) const {
     return strut_kinematics == o.strut_kinematics && zr_gate == o.zr_gate &&
-           hold_airborne_road == o.hold_airborne_road && gradient_extent == o.gradient_extent;
+           hold_airborne_road == o.hold_airborne_road && gradient_extent == o.gradient_extent &&
+           restart_on_failure == o.restart_on_failure;
   }
   bool is_paper() const { return *this == FilterVariant{}; }
 };
 
 /// The named variants: "paper" (eqs. 48-62 as published) and "ridesense" (constraint-gradient
-/// f_c with its gradient frozen beyond 2.5 x the fit box, zr_gate 0.02 m, airborne road held).
+/// f_c with its gradient frozen beyond 2.5 x the fit box, zr_gate 0.02 m, airborne road held,
+/// restart on failure).
 /// Throws std::invalid_argument for another name.
 FilterVariant filter_variant(const std::string& name);
 /// The names filter_variant() takes, in the order above.
@@ -165,7 +146,17 @@ struct UpdateResult {
   MeasVec innovation;     ///< y - h(x-)
   MeasVec innovation_variance;  ///< diag(S)
   double nis = 0;         ///< normalised innovation squared nu^T S^-1 nu
+  /// The NIS of the physical sensors' rows alone (accelerometer, gyroscope, strut lengths; not
+  /// the z_CG, constraint and contact-height pseudo-measurements, whose R is a weight, not the
+  /// variance of a noise): nu_s^T S_ss^-1 nu_s over S's block of those rows, expected value
+  /// sensor_rows (KalmanUpdate::subset_nis).
+  double sensor_nis = 0;
+  int sensor_rows = 0;
 };
+
+/// True for the rows of physical sensors (accelerometer, gyroscope, strut length), false for
+/// the pseudo-measurements (z_CG dummy, constraints h^c, contact-height dummies; eqs. 58-62).
+bool is_sensor_row(Component component);
 
 class Ekf {
  public:
@@ -189,6 +180,10 @@ class Ekf {
   /// that row, its innovation and NIS term are 0). A numerical failure (S or P not positive
   /// definite, not finite) is returned, not thrown: ok false, error with the time.
   UpdateResult update(const MeasVec& y);
+
+  /// Starts again from the settings' initial state and covariance at the current time (the
+  /// error is cleared; the time and the settings are kept).
+  void restart();
 
   const reduced::StateVec& state() const { return x_; }
   const StateMat& covariance() const { return p_; }

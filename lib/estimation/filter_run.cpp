@@ -42,7 +42,11 @@ void run_filter(const reduced::ReducedModel& model, const EkfSettings& settings,
   out.innovation.clear();
   out.innovation_variance.clear();
   out.nis.clear();
+  out.sensor_nis.clear();
+  out.sensor_rows = 0;
   out.nees.clear();
+  out.restart_time.clear();
+  out.restart_error.clear();
   Ekf ekf(model, settings);
   out.time.reserve(steps + 1);
   out.state.reserve(steps + 1);
@@ -52,6 +56,7 @@ void run_filter(const reduced::ReducedModel& model, const EkfSettings& settings,
   out.innovation.reserve(updates);
   out.innovation_variance.reserve(updates);
   out.nis.reserve(updates);
+  out.sensor_nis.reserve(updates);
   if (truth) out.nees.reserve(updates);
   auto checkpoint = [&](long n) {
     checkpoints->step.push_back(n);
@@ -71,26 +76,44 @@ void run_filter(const reduced::ReducedModel& model, const EkfSettings& settings,
     out.state.push_back(ekf.state());
     out.variance.push_back(ekf.covariance().diagonal());
   };
+  // A failure restarts the filter (the variant's restart_on_failure) or stops the run.
+  const auto recovered = [&](const std::string& error) {
+    if (!settings.variant.restart_on_failure || out.restart_time.size() >= kMaxFilterRestarts ||
+        (!out.restart_time.empty() && ekf.time() - out.restart_time.back() < 0.1)) {
+      out.ok = false;
+      out.error = error;
+      if (!out.restart_time.empty())
+        out.error += " (after " + std::to_string(out.restart_time.size()) +
+                     (out.restart_time.size() == 1 ? " restart" : " restarts") + " of the filter)";
+      return false;
+    }
+    out.restart_time.push_back(ekf.time());
+    out.restart_error.push_back(error);
+    ekf.restart();
+    return true;
+  };
   record();
   for (long n = 1; n <= steps; ++n) {
     if (!ekf.predict()) {
-      out.ok = false;
-      out.error = ekf.error();
-      return;
+      if (!recovered(ekf.error())) return;
+      record();
+      continue;
     }
     if (n % settings.update_every == 0) {
       const std::size_t k = static_cast<std::size_t>(n / settings.update_every);
       if (k >= measurements.size()) break;
       const UpdateResult r = ekf.update(measurements[k]);
       if (!r.ok) {
-        out.ok = false;
-        out.error = r.error;
-        return;
+        if (!recovered(r.error)) return;
+        record();
+        continue;
       }
       out.update_time.push_back(ekf.time());
       out.innovation.push_back(r.innovation);
       out.innovation_variance.push_back(r.innovation_variance);
       out.nis.push_back(r.nis);
+      out.sensor_nis.push_back(r.sensor_nis);
+      out.sensor_rows = std::max(out.sensor_rows, r.sensor_rows);
       if (checkpoints) checkpoint(n);
       if (truth && static_cast<std::size_t>(n) < truth->size()) {
         llt.compute(ekf.covariance());  // positive definite: checked by the update

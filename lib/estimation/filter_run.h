@@ -17,11 +17,25 @@ struct FilterOutput {
   std::vector<double> update_time;          ///< [s] of each measurement update
   std::vector<MeasVec> innovation, innovation_variance;
   std::vector<double> nis;
+  /// The NIS of the physical sensors' rows alone after each update (UpdateResult::sensor_nis),
+  /// and their number (expected value of each entry for a consistent filter; 4 for estimator 1,
+  /// 8 for estimator 2).
+  std::vector<double> sensor_nis;
+  int sensor_rows = 0;
   /// With a truth run: NEES (x_hat - x)^T P^-1 (x_hat - x) after each measurement update, P the
   /// posterior covariance (30 x 30), x the truth at the update's time (expected value 30 for a
   /// consistent filter). Empty without truth.
   std::vector<double> nees;
+  /// Divergence recoveries (FilterVariant::restart_on_failure): the times [s] at which the filter
+  /// was restarted from its initial state and covariance, and why (the failure it recovered
+  /// from, as `error` would have said). Empty for a run without a failure, or a variant that stops.
+  std::vector<double> restart_time;
+  std::vector<std::string> restart_error;
 };
+
+/// At most this many restarts per run; one more failure stops the run (ok false): a filter that
+/// cannot keep going for 0.1 s after a restart is not recovering.
+inline constexpr int kMaxFilterRestarts = 20;
 
 /// Runs `steps` time updates; after every settings.update_every-th one, a measurement update with
 /// measurements[step / update_every] (measurement 0 belongs to t = 0 and is not used).

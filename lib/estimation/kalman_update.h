@@ -39,11 +39,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <type_traits>
 
 #include <Eigen/Core>
 
+#include "estimation/sparse_rows.h"
 #include "math/demand.h"
 
 namespace ridesense::estimation {
@@ -172,6 +174,16 @@ struct KalmanUpdate {
   MVec innovation, innovation_variance;
   double nis = 0;
 
+  /// Rows of a subset whose own NIS is wanted (bit k: row k; 0 = none), e.g. the physical
+  /// sensors among pseudo-measurements. subset_nis = nu_s^T S_ss^-1 nu_s with S_ss = H_s P- H_s^T
+  /// + R_s the subset's block of the joint S (its marginal: expected value subset_rows for a
+  /// consistent filter, chi-square with that many degrees of freedom), computed from the prior P
+  /// before the update; rows of the subset whose row of H is zero (masked rows) are left out and
+  /// not counted. Neither changes x+ or P+.
+  std::uint32_t subset = 0;
+  double subset_nis = 0;
+  int subset_rows = 0;
+
   /// x += K (y - h);  P = (I - K H) P (I - K H)^T + K R K^T, exactly symmetric. P symmetric on
   /// entry, R diagonal (r), H = hj (m x N). Requires 1 <= m <= kMaxRows and y, h, r of m entries
   /// each (InternalError otherwise). Returns false (error set) if S or the new P is not
@@ -182,37 +194,50 @@ struct KalmanUpdate {
                      "Kalman update with " + std::to_string(m) + " rows of H (1 to " + std::to_string(kMaxRows) +
                          "), " + std::to_string(y.size()) + " of y, " + std::to_string(h.size()) + " of h, " +
                          std::to_string(r.size()) + " of R");
+    subset_nis = 0.0;
+    subset_rows = 0;
+    if (subset != 0 && !subset_statistic(*p, y, h, hj, r)) return false;
     if (method == Method::kSequential) return apply_sequential(x, p, y, h, hj, r);
     return apply_joint(x, p, y, h, hj, r);
   }
 
  private:
-  /// The non-zeros of H, row by row: row k holds col/val[begin[k] .. begin[k + 1]).
-  struct SparseRows {
-    std::array<int, kMaxRows * N> col;
-    std::array<double, kMaxRows * N> val;
-    std::array<int, kMaxRows + 1> begin;
-    explicit SparseRows(const HMat& hj) {
-      const int m = static_cast<int>(hj.rows());
-      int nnz = 0;
-      for (int k = 0; k < m; ++k) {
-        begin[k] = nnz;
-        for (int c = 0; c < N; ++c) {  // written always, kept if non-zero (no branch)
-          col[nnz] = c;
-          val[nnz] = hj(k, c);
-          nnz += hj(k, c) != 0.0;
-        }
-      }
-      begin[m] = nnz;
+  /// subset_nis and subset_rows from the prior P (symmetric); false (error set) if the subset's
+  /// block of S is not positive definite.
+  bool subset_statistic(const Mat& p, const MVec& y, const MVec& h, const HMat& hj, const MVec& r) {
+    const int m = static_cast<int>(hj.rows());
+    SparseRows<kMaxRows, N> nz;
+    nz.assign(hj);
+    std::array<int, kMaxRows> row{};
+    int ms = 0;
+    for (int k = 0; k < m; ++k)
+      if (((subset >> k) & 1u) != 0 && nz.begin[k + 1] > nz.begin[k]) row[ms++] = k;
+    if (ms == 0) return true;
+    Gain u(N, ms);  // P H_s^T
+    for (int j = 0; j < ms; ++j) {
+      auto col = u.col(j);
+      col.setZero();
+      for (int e = nz.begin[row[j]]; e < nz.begin[row[j] + 1]; ++e) col += nz.value[e] * p.col(nz.col[e]);
     }
-    /// Row k of H times the vector v.
-    template <class V>
-    double dot(int k, const V& v) const {
-      double sum = 0.0;
-      for (int e = begin[k]; e < begin[k + 1]; ++e) sum += val[e] * v[col[e]];
-      return sum;
+    MMat l(ms, ms);
+    MVec w(ms);
+    for (int i = 0; i < ms; ++i) {
+      for (int j = 0; j <= i; ++j) l(i, j) = nz.dot(row[i], u.col(j));
+      l(i, i) += r[row[i]];
+      w[i] = y[row[i]] - h[row[i]];
     }
-  };
+    if (!kalman_detail::cholesky_lower_in_place(l, ms)) {
+      error = "innovation covariance S not positive definite";
+      return false;
+    }
+    for (int j = 0; j < ms; ++j) {  // w = L^-1 nu_s
+      for (int i = 0; i < j; ++i) w[j] -= l(j, i) * w[i];
+      w[j] /= l(j, j);
+    }
+    subset_nis = w.squaredNorm();
+    subset_rows = ms;
+    return true;
+  }
 
   /// P+ positive definite and x+, P+ finite, else error set.
   bool check_result(const Vec& x, const Mat& p) {
@@ -230,7 +255,8 @@ struct KalmanUpdate {
 
   bool apply_sequential(Vec* x, Mat* p, const MVec& y, const MVec& h, const HMat& hj, const MVec& r) {
     const int m = static_cast<int>(hj.rows());
-    const SparseRows nz(hj);
+    SparseRows<kMaxRows, N> nz;
+    nz.assign(hj);
     Gain u_all(N, m);         // u_k = P_{k-1} H_k^T, kept for the joint innovation variances
     MVec s_seq(m);            // s_k
     Mat& pm = *p;
@@ -246,7 +272,7 @@ struct KalmanUpdate {
       for (int i = 0; i < N; ++i) ud[i] = 0.0;
       for (int e = nz.begin[k]; e < nz.begin[k + 1]; ++e) {
         const int c = nz.col[e];
-        const double v = nz.val[e];
+        const double v = nz.value[e];
         for (int i = 0; i < c; ++i) ud[i] += v * pd[c + i * N];
         const double* col = pd + c * N;
         for (int i = c; i < N; ++i) ud[i] += v * col[i];
@@ -285,9 +311,10 @@ struct KalmanUpdate {
 
   bool apply_joint(Vec* x, Mat* p, const MVec& y, const MVec& h, const HMat& hj, const MVec& r) {
     const int m = static_cast<int>(hj.rows());
-    const SparseRows nz(hj);
+    SparseRows<kMaxRows, N> nz;
+    nz.assign(hj);
     const auto& nz_col = nz.col;
-    const auto& nz_val = nz.val;
+    const auto& nz_val = nz.value;
     const auto& nz_begin = nz.begin;
     // [K, E] and [U, K] side by side: the Joseph form below is one product of the two.
     Wide ke(N, 2 * m), uk(N, 2 * m);

@@ -10,12 +10,6 @@ namespace {
 constexpr double kOnGrid = 1e-6;  ///< a sample within this many steps of a grid point is on it
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-bool is_sensor_row(Component c) {
-  return c == Component::kAccelerometerLateral || c == Component::kAccelerometerVertical ||
-         c == Component::kGyroscopeRoll || c == Component::kGyroscopePitch ||
-         c == Component::kDeflection;
-}
-
 }  // namespace
 
 SampleFilter::SampleFilter(const reduced::ReducedModel& model, EkfSettings settings, double start_time,

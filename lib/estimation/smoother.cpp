@@ -18,6 +18,13 @@ void smooth_rts(const reduced::ReducedModel& model, const EkfSettings& settings,
     out.error = "the filter stopped (" + filtered.error + "): not smoothed";
     return;
   }
+  if (!filtered.restart_time.empty()) {  // the time updates do not chain across a restart
+    char b[96];
+    std::snprintf(b, sizeof b, "the filter restarted at t = %.4f s: not smoothed", filtered.restart_time.front());
+    out.ok = false;
+    out.error = b;
+    return;
+  }
   const long samples = static_cast<long>(filtered.state.size());
   const std::size_t count = checkpoints.step.size();
   RIDESENSE_DEMAND(samples > 0 && filtered.time.size() == filtered.state.size(),

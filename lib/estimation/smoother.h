@@ -71,7 +71,8 @@ struct SmootherOutput {
 /// The smoothed run of `filtered`, a run of run_filter(model, settings, ...) with `checkpoints`
 /// recorded (the same model and settings: InternalError if the recomputed time updates differ
 /// from the filter's states, or if the checkpoints do not start at step 0 or do not fit the
-/// output). A filter that stopped (filtered.ok false) is not smoothed: ok false. A prior
+/// output). A filter that stopped (filtered.ok false) or restarted (filtered.restart_time not
+/// empty) is not smoothed: ok false. A prior
 /// covariance that is not positive definite stops the smoother: ok false, error with the time.
 /// `out`'s vectors keep their capacity.
 void smooth_rts(const reduced::ReducedModel& model, const EkfSettings& settings, const FilterOutput& filtered,

@@ -33,6 +33,11 @@ void write_estimate_file(const std::string& path, const estimation::FilterOutput
   w.set_attribute("/", "deflection_noise_scale", provenance.noise.deflection);
   w.set_attribute("/", "contents", states_only ? "states" : "full");
   if (smoothed) w.set_attribute("/", "smoother", smoother);
+  if (!out.restart_time.empty()) {  // divergence recoveries (FilterVariant::restart_on_failure)
+    w.set_attribute("/", "filter_restarts", static_cast<std::int64_t>(out.restart_time.size()));
+    w.set_attribute("/", "filter_first_restart_time", out.restart_time.front());
+    w.set_attribute("/", "filter_first_restart_error", out.restart_error.front());
+  }
   const std::size_t n = out.time.size();
   std::vector<std::string> names, units;
   for (int k = 0; k < reduced::kStateSize; ++k) {
@@ -87,6 +92,10 @@ void write_estimate_file(const std::string& path, const estimation::FilterOutput
   w.write_table("/innovation/innovation", m, rows, nu.data(), meas_names, meas_units);
   w.write_table("/innovation/variance", m, rows, sv.data(), meas_names, sv_units);
   w.write_table("/innovation/nis", m, 1, out.nis.data(), {"nis"}, {"-"});
+  if (out.sensor_nis.size() == m && out.sensor_rows > 0) {  // the physical sensors' rows alone
+    w.write_table("/innovation/nis_sensors", m, 1, out.sensor_nis.data(), {"nis_sensors"}, {"-"});
+    w.set_attribute("/innovation/nis_sensors", "rows", out.sensor_rows);
+  }
   if (out.nees.size() == m)  // with truth: the NEES of the 30 states after each update
     w.write_table("/innovation/nees", m, 1, out.nees.data(), {"nees"}, {"-"});
   w.commit();
@@ -126,6 +135,11 @@ EstimateFile read_estimate_file(const std::string& path) {
   f.time = time.data;
   f.state = read_states(r, "/estimate/state", time.rows, names);
   if (r.has_attribute("/", "smoother")) f.smoother = r.string_attribute("/", "smoother");
+  if (r.has_attribute("/", "filter_restarts")) {
+    f.restarts = r.int_attribute("/", "filter_restarts");
+    f.first_restart_time = r.double_attribute("/", "filter_first_restart_time");
+    f.first_restart_error = r.string_attribute("/", "filter_first_restart_error");
+  }
   if (f.smoother != "none") {
     f.smoothed = read_states(r, "/smoothed/state", time.rows, names);
     f.has_smoothed = true;

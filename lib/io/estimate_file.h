@@ -9,6 +9,7 @@
 //   without it no "smoother" attribute (read as "none"). Files without it stay readable.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,11 @@ struct EstimateFile {
   std::string smoother = "none";            ///< root attribute "smoother" ("none" if absent)
   bool has_smoothed = false;                ///< /smoothed/state present
   std::vector<reduced::StateVec> smoothed;  ///< x_n|N at each time (empty without)
+  /// Root attributes filter_restarts, filter_first_restart_time [s], filter_first_restart_error,
+  /// written only for a run on which the filter restarted (FilterOutput::restart_time): 0 if absent.
+  std::int64_t restarts = 0;
+  double first_restart_time = 0;
+  std::string first_restart_error;
 };
 
 /// Reads and checks an estimate file (format, version, status complete, 30 state columns in the

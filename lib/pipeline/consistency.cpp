@@ -153,6 +153,14 @@ std::optional<RunConsistency> read_run_consistency(const std::string& path) {
   c.nis.updates = nis.rows;
   c.nis.expected = static_cast<double>(rows);
   c.nis.mean = mean_of(nis);
+  if (r.has("/innovation/nis_sensors")) {
+    const io::Table sn = r.read_table("/innovation/nis_sensors", 1, nis.rows);
+    const std::int64_t ms = r.int_attribute("/innovation/nis_sensors", "rows");
+    if (ms < 1 || static_cast<std::size_t>(ms) > rows)
+      throw io::Hdf5Error(path, "/innovation/nis_sensors", "attribute rows = " + std::to_string(ms) +
+                                                             ", expected 1 to " + std::to_string(rows));
+    c.sensor_nis = NormalisedErrorMean{sn.rows, static_cast<double>(ms), mean_of(sn)};
+  }
   if (r.has("/innovation/nees")) {
     const io::Table nees = r.read_table("/innovation/nees", 1, nis.rows);
     c.nees = NormalisedErrorMean{nees.rows, kNeesExpected, mean_of(nees)};
@@ -170,10 +178,11 @@ std::vector<ConsistencyRow> summarise_consistency(const std::vector<ConsistencyR
   std::vector<ConsistencyRow> rows;
   for (const auto& e : estimators)
     for (const auto& g : groups) {
-      std::vector<const NormalisedErrorMean*> nis, nees;
+      std::vector<const NormalisedErrorMean*> nis, nees, sensor_nis;
       for (const auto& r : runs)
         if (r.estimator == e && (g == "all" || r.group == g)) {
           nis.push_back(&r.stats.nis);
+          if (r.stats.sensor_nis) sensor_nis.push_back(&*r.stats.sensor_nis);
           if (r.stats.nees) nees.push_back(&*r.stats.nees);
         }
       if (nis.empty()) continue;
@@ -183,6 +192,7 @@ std::vector<ConsistencyRow> summarise_consistency(const std::vector<ConsistencyR
       row.runs = nis.size();
       row.nis = summarise(nis);
       row.nees = summarise(nees);
+      row.sensor_nis = summarise(sensor_nis);
       rows.push_back(row);
     }
   return rows;

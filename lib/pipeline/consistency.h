@@ -8,6 +8,13 @@
 // pipeline::write_estimate_file):
 //   NIS_k  = nu_k^T S_k^-1 nu_k, m measurement rows (the column count of /innovation/innovation),
 //            E[NIS_k] = m for a consistent filter;
+//   NIS_s,k = the same over the physical sensors' rows alone (accelerometer, gyroscope, strut
+//            lengths: /innovation/nis_sensors, its attribute rows = m_s), nu_s^T S_ss^-1 nu_s with
+//            S_ss their block of S, E = m_s. The pseudo-measurements (z_CG, constraint and
+//            contact-height dummies, eqs. 58-62) have an R that is a weight, not a noise
+//            variance: on the paper's runs their rows' nu^2 / S is 0.02-0.2 (estimator 1), so
+//            the NIS over all m rows sits far below m even where the sensors' rows are
+//            consistent (docs/estimator.md, "Consistency");
 //   NEES_k = e_k^T P_k^-1 e_k of the 30-state error after the update (/innovation/nees, written
 //            only when the truth is known), E[NEES_k] = 30.
 // If the filter is consistent and the K terms are independent, K * mean is chi-square with K d
@@ -55,6 +62,7 @@ struct NormalisedErrorMean {
 /// The consistency statistics of one full estimate file.
 struct RunConsistency {
   NormalisedErrorMean nis;
+  std::optional<NormalisedErrorMean> sensor_nis;  ///< only if the file has /innovation/nis_sensors
   std::optional<NormalisedErrorMean> nees;  ///< only if the file has /innovation/nees
 };
 
@@ -62,7 +70,7 @@ struct RunConsistency {
 inline constexpr double kNeesExpected = 30.0;
 
 /// Reads /innovation/nis [K, 1], the column count of /innovation/innovation (m) and, if present,
-/// /innovation/nees [K, 1] of an estimate file; nothing else (the states are not read).
+/// /innovation/nis_sensors [K, 1] (attribute rows) and /innovation/nees [K, 1] of an estimate file; nothing else (the states are not read).
 /// std::nullopt for a file without /innovation (written with --states-only) or with K = 0.
 /// Throws io::Hdf5Error for an unreadable file or a wrong shape, naming the file.
 std::optional<RunConsistency> read_run_consistency(const std::string& estimate_path);
@@ -87,6 +95,7 @@ struct ConsistencyRow {
   std::string estimator, group;
   std::size_t runs = 0;
   ConsistencySummary nis, nees;  ///< nees.runs == 0 where no file of the group has NEES
+  ConsistencySummary sensor_nis; ///< sensor_nis.runs == 0 where no file has /innovation/nis_sensors
 };
 
 /// Rows per (estimator, group), estimators and groups in order of first appearance, then one

@@ -173,6 +173,9 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
             if (existing && same_provenance(existing->provenance, provenance) &&
                 (!smooth || (existing->has_smoothed && existing->smoother == options.smoother))) {
               run.errors = run_errors(existing->state, truth);
+              run.restarts = static_cast<std::size_t>(existing->restarts);
+              run.first_restart_time = existing->first_restart_time;
+              run.first_restart_error = existing->first_restart_error;
               if (smooth) {
                 run.smoothed = true;
                 run.smoothed_errors = run_errors(existing->smoothed, truth);
@@ -211,6 +214,11 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
           if (!out.ok) {
             run.error = out.error;
             continue;
+          }
+          run.restarts = out.restart_time.size();
+          if (run.restarts > 0) {
+            run.first_restart_time = out.restart_time.front();
+            run.first_restart_error = out.restart_error.front();
           }
           run.errors = run_errors(out, truth);
           if (smooth) {

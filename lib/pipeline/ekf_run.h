@@ -47,6 +47,11 @@ struct EstimatorRun {
   bool smoothed = false;        ///< smoothed_errors hold the smoother's (options.smoother != "none")
   RunErrors smoothed_errors;
   double smoother_wall_time = 0;  ///< [s] of the smoother's pass alone (0 when skipped)
+  /// Restarts of the filter on this run (FilterOutput::restart_time; read back from a reused
+  /// file), the first one's time [s] and the failure it recovered from.
+  std::size_t restarts = 0;
+  double first_restart_time = 0;
+  std::string first_restart_error;
 };
 
 struct EkfRunSummary {

@@ -357,7 +357,10 @@ ReportTable consistency_report_table(const std::vector<EvaluatedRun>& runs, cons
       "Per run: the mean NIS over its K measurement updates (expected value d = m, its measurement rows) and, where "
       "the file has it, the mean NEES of the 30-state error (d = 30); their ratio to d; and the two-sided chi-square "
       "95 % band of the mean, [chi2_0.025(K d) / K, chi2_0.975(K d) / K] (the band columns: the widest among the "
-      "runs, as a ratio to d). Target (issue 11): the mean within [d/2, 2 d] on at least 90 % of the runs of each "
+      "runs, as a ratio to d). NIS_s: the same over the physical sensors' rows alone (accelerometer, gyroscope and, for "
+      "estimator 2, the strut lengths: m_s rows, their block of S), without the pseudo-measurements (z_CG, constraint "
+      "and contact-height dummies), whose R is a weight and not the variance of a noise (docs/estimator.md, "
+      "\"Consistency\"). Target (issue 11): the mean within [d/2, 2 d] on at least 90 % of the runs of each "
       "estimator. Files written with --states-only hold no innovations and are not in this table.\n\n";
   return rendered(pipeline::consistency_table(summarise_consistency(stats), title + ", " + dir.string()),
                   consistency_runs_table(stats).csv(), note);
@@ -555,7 +558,8 @@ ReportSection tangential_section(const fs::path& dir, ReferenceSet* refs, const 
 
 /// Reads ekf-run's "FAILED <estimator> <id>: <reason>" lines (stdout, or stderr with the prefix
 /// "ekf-run: ") of `log` into report->missing_reason[<folder>/<estimator>][<id>], for the runs
-/// that are missing there. Returns the last non-empty line of the log.
+/// that are missing there, and its "RESTARTED <estimator> <id>: <what>" lines into
+/// report->restarted. Returns the last non-empty line of the log.
 std::string read_failures(const fs::path& log, const fs::path& folder, Report* report) {
   std::ifstream in(log);
   std::string line, last;
@@ -564,12 +568,17 @@ std::string read_failures(const fs::path& log, const fs::path& folder, Report* r
     last = line;
     std::string_view v(line);
     if (v.rfind("ekf-run: ", 0) == 0) v.remove_prefix(9);
-    if (v.rfind("FAILED ", 0) != 0) continue;
-    v.remove_prefix(7);
+    const bool restart = v.rfind("RESTARTED ", 0) == 0;
+    if (v.rfind("FAILED ", 0) != 0 && !restart) continue;
+    v.remove_prefix(restart ? 10 : 7);
     const std::size_t space = v.find(' '), colon = v.find(": ");
     if (space == std::string_view::npos || colon == std::string_view::npos || colon < space) continue;
     const std::string key = (folder / std::string(v.substr(0, space))).string();
     const std::string id(v.substr(space + 1, colon - space - 1));
+    if (restart) {
+      report->restarted[key][id] = std::string(v.substr(colon + 2));
+      continue;
+    }
     const auto missing = report->missing.find(key);
     if (missing != report->missing.end() && contains_id(missing->second, id))
       report->missing_reason[key][id] = std::string(v.substr(colon + 2));
@@ -805,6 +814,19 @@ std::string Report::markdown() const {
     }
     out += std::to_string(missing_total()) + " in all.\n\n" + t.markdown() + "\n";
   }
+  if (!restarted.empty()) {
+    out += "## Runs on which the filter restarted (divergence recovery; estimated, in the means)\n\n";
+    evaluation::Table t("restarted", "Runs on which the filter restarted",
+                        {{"folder", ""}, {"runs", ""}, {"scenario ids (restarts)", ""}});
+    std::size_t total = 0;
+    for (const auto& [dir, ids] : restarted) {
+      std::string list;
+      for (const auto& [id, what] : ids) list += (list.empty() ? "" : ", ") + id + " (" + what + ")";
+      t.add_row({evaluation::Cell::text(dir), evaluation::Cell::count(ids.size()), evaluation::Cell::text(list)});
+      total += ids.size();
+    }
+    out += std::to_string(total) + " in all.\n\n" + t.markdown() + "\n";
+  }
   if (!timing.empty()) {
     evaluation::Table t("timing", "Wall time of each stage", {{"stage", ""}, {"seconds", ""}});
     auto seconds = [](double s) { return evaluation::Cell::text(format_number(s, 1, evaluation::Notation::kFixed)); };
@@ -950,10 +972,13 @@ void check_consistency(const io::PaperTables& report, const std::string& path, s
       }
       if (node_kind(report, gp + ".runs") != Node::kNumber) problems->push_back(gp + ".runs: not a number");
       for (const auto& k : keys_of(report, gp))
-        if (k != "runs" && k != "nis" && k != "nees") problems->push_back(gp + "." + k + ": unknown key");
-      for (const char* stat : {"nis", "nees"}) {
+        if (k != "runs" && k != "nis" && k != "nees" && k != "nis_sensors")
+          problems->push_back(gp + "." + k + ": unknown key");
+      for (const char* stat : {"nis", "nees", "nis_sensors"}) {
         const std::string sp = gp + "." + stat;
         const Node n = node_kind(report, sp);
+        // No NEES without truth; no sensor NIS in files written before it existed.
+        if ((n == Node::kNull || n == Node::kAbsent) && std::string(stat) == "nis_sensors") continue;
         if (n == Node::kNull && std::string(stat) == "nees") continue;  // no NEES in these files
         if (n != Node::kMap) {
           problems->push_back(sp + ": not a map of the statistics");

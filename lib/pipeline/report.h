@@ -108,6 +108,10 @@ struct Report {
   /// <root>/sweeps/<name>/logs/<n>.log (job n of jobs.txt, whose --out names the folder), for
   /// root = <results> and <results>/paper_estimator.
   std::map<std::string, std::map<std::string, std::string>> missing_reason;
+  /// Runs that have an estimate, in the means, on which the filter restarted (divergence
+  /// recovery, FilterVariant::restart_on_failure): per <folder>/<estimator>, scenario id -> what
+  /// ekf-run's "RESTARTED <estimator> <id>: <what>" line says, from the same logs.
+  std::map<std::string, std::map<std::string, std::string>> restarted;
   std::size_t missing_total() const;
   std::string markdown() const;
   std::string json() const;

@@ -253,8 +253,11 @@ Table consistency_table(const std::vector<ConsistencyRow>& rows, const std::stri
   std::vector<Column> columns = {{"estimator", "estimator"}, {"group", "group"}, {"runs", "runs"}, {"m", ""}};
   summary_markdown_columns("NIS", "m", "[m/2, 2m]", &columns);
   summary_markdown_columns("NEES", "30", "[15, 60]", &columns);
+  columns.push_back({"m_s", ""});
+  summary_markdown_columns("NIS_s", "m_s", "[m_s/2, 2m_s]", &columns);
   summary_csv_columns("nis_", &columns);
   summary_csv_columns("nees_", &columns);
+  summary_csv_columns("nis_sensors_", &columns);
   Table t(kConsistencyKey, title, std::move(columns));
   for (const std::string& estimator : kEstimators)
     for (const std::string group : {"symmetric", "asymmetric", "all"}) {
@@ -266,12 +269,16 @@ Table consistency_table(const std::vector<ConsistencyRow>& rows, const std::stri
                                  Cell::count(row->runs), Cell::number(row->nis.expected)};
       summary_markdown_cells(row->nis, &cells);
       summary_markdown_cells(row->nees, &cells);
+      cells.push_back(row->sensor_nis.runs == 0 ? Cell::text("n/a", "") : Cell::number(row->sensor_nis.expected));
+      summary_markdown_cells(row->sensor_nis, &cells);
       summary_csv_cells(row->nis, &cells);
       summary_csv_cells(row->nees, &cells);
+      summary_csv_cells(row->sensor_nis, &cells);
       const std::string ekey = estimator_key(estimator);
       std::vector<JsonLeaf> json = {{{ekey, group, "runs"}, JsonValue::count(row->runs)}};
       summary_json(row->nis, {ekey, group, "nis"}, &json);
       summary_json(row->nees, {ekey, group, "nees"}, &json);
+      summary_json(row->sensor_nis, {ekey, group, "nis_sensors"}, &json);
       t.add_row(std::move(cells), std::move(json));
     }
   return t;
@@ -279,7 +286,7 @@ Table consistency_table(const std::vector<ConsistencyRow>& rows, const std::stri
 
 Table consistency_runs_table(const std::vector<ConsistencyRun>& runs) {
   std::vector<Column> columns = {{"", "id"}, {"", "estimator"}, {"", "group"}, {"", "updates"}};
-  for (const std::string stat : {"nis", "nees"})
+  for (const std::string stat : {"nis", "nees", "nis_sensors"})
     for (const std::string& name : {"mean_" + stat, stat + "_expected", stat + "_ratio", stat + "_band_low",
                                    stat + "_band_high", stat + "_within_factor_two", stat + "_in_chi2_band"})
       columns.push_back({"", name});
@@ -298,6 +305,7 @@ Table consistency_runs_table(const std::vector<ConsistencyRun>& runs) {
                                Cell::count(r.stats.nis.updates)};
     stat_cells(r.stats.nis, &cells);
     stat_cells(r.stats.nees, &cells);
+    stat_cells(r.stats.sensor_nis, &cells);
     t.add_row(std::move(cells));
   }
   return t;

@@ -72,6 +72,9 @@ d = json.load(open(sys.argv[1]))
 c = d["consistency"]["estimator1"]["all"]
 assert c["runs"] == 3 and c["nis"]["runs"] == 3 and c["nees"]["runs"] == 3 and c["nees"]["expected"] == 30, c
 assert 0 < c["nis"]["band_low_min"] < 1 < c["nis"]["band_high_max"], c
+# The physical sensors' rows alone: 4 of estimator 1's 13 (accelerometer y/z, gyroscope x/y).
+assert c["nis_sensors"]["runs"] == 3 and c["nis_sensors"]["expected"] == 4, c
+assert d["consistency"]["estimator2"]["all"]["nis_sensors"]["expected"] == 8, d["consistency"]["estimator2"]
 assert "paper_estimator" in d["not_run"] and "tangential_reference" in d["not_run"], d["not_run"]
 assert d["missing_total"] == 0 and d["missing"] == [], (d["missing_total"], d["missing"])
 PY

@@ -301,5 +301,52 @@ TEST_F(CovarianceFaultEkf, AReusedOutputAfterAFailedAndALongerRunEqualsFreshOnes
   EXPECT_EQ(reused.nis, fresh.nis);
 }
 
+
+// ---- divergence recovery (FilterVariant::restart_on_failure, the ridesense variant) ----------
+
+TEST_F(CovarianceFaultEkf, WithRestartsAFailedUpdateRestartsTheFilterAndTheRunGoesOn) {
+  EkfSettings s = settings();
+  s.variant.restart_on_failure = true;
+  const long steps = 400;
+  const FilterOutput out =
+      run_filter(*model_, s, with_a_non_finite_update(still_measurements(s, steps / 4 + 1), 7), steps);
+  ASSERT_TRUE(out.ok) << out.error;
+  ASSERT_EQ(out.restart_time.size(), 1u);
+  ASSERT_EQ(out.restart_error.size(), 1u);
+  const long n = 7 * s.update_every;  // the failing update's step
+  EXPECT_NEAR(out.restart_time[0], n * s.time_step, 1e-12);
+  EXPECT_TRUE(contains(out.restart_error[0], "non-finite state or covariance after the update")) << out.restart_error[0];
+  // Every step has its sample; the one of the failed update is the initial state again.
+  ASSERT_EQ(out.time.size(), static_cast<std::size_t>(steps + 1));
+  EXPECT_EQ(out.state[static_cast<std::size_t>(n)], s.initial_state);
+  EXPECT_EQ(out.variance[static_cast<std::size_t>(n)], s.initial_covariance.diagonal());
+  for (const auto& x : out.state) EXPECT_TRUE(x.allFinite());
+  // All updates but the failed one.
+  EXPECT_EQ(out.update_time.size(), static_cast<std::size_t>(steps / s.update_every - 1));
+  // Without the option the same run stops there (the paper variant).
+  const FilterOutput stopped =
+      run_filter(*model_, settings(), with_a_non_finite_update(still_measurements(s, steps / 4 + 1), 7), steps);
+  EXPECT_FALSE(stopped.ok);
+  EXPECT_TRUE(stopped.restart_time.empty());
+}
+
+TEST_F(CovarianceFaultEkf, ASecondFailureWithinATenthOfASecondOfARestartStopsTheRun) {
+  EkfSettings s = settings();
+  s.variant.restart_on_failure = true;
+  const long steps = 400;
+  std::vector<MeasVec> ys = with_a_non_finite_update(still_measurements(s, steps / 4 + 1), 7);
+  ys = with_a_non_finite_update(std::move(ys), 30);  // 92 ms after the first
+  const FilterOutput out = run_filter(*model_, s, ys, steps);
+  ASSERT_FALSE(out.ok);
+  EXPECT_TRUE(contains(out.error, "(after 1 restart of the filter)")) << out.error;
+  EXPECT_EQ(out.restart_time.size(), 1u);
+  // 0.1 s or more later it restarts again and goes on.
+  std::vector<MeasVec> later = with_a_non_finite_update(still_measurements(s, steps / 4 + 1), 7);
+  later = with_a_non_finite_update(std::move(later), 33);  // 104 ms after the first
+  const FilterOutput twice = run_filter(*model_, s, later, steps);
+  ASSERT_TRUE(twice.ok) << twice.error;
+  EXPECT_EQ(twice.restart_time.size(), 2u);
+}
+
 }  // namespace
 }  // namespace ridesense::estimation

@@ -8,6 +8,8 @@
 // small Cholesky kernel against Eigen's; the filter is bit-for-bit deterministic.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -116,6 +118,73 @@ TEST(CovarianceUpdate, SequentialUpdateEqualsTheDenseFormula) {
   expect_update_equals_dense_formula<7>(6, 6);
   expect_update_equals_dense_formula<13>(4, 7);
   expect_update_equals_dense_formula<2>(1, 8);
+}
+
+TEST(CovarianceUpdate, SubsetNisIsTheMarginalNisOfThoseRows) {
+  // subset_nis = nu_s^T (H_s P- H_s^T + R_s)^-1 nu_s, the dense formula on the rows of the subset,
+  // for both methods; x+ and P+ are the same bits with and without a subset.
+  using KU = KalmanUpdate<30>;
+  for (const auto method : {KU::Method::kSequential, KU::Method::kJoint})
+    for (const std::uint32_t subset : {0x1u, 0xFu, 0x1E00Fu, 0x1FFFFu, 0x10101u}) {
+      math::NormalStream rng(900 + subset);
+      const int m = 17;
+      const Eigen::Matrix<double, 30, 30> p0 = random_spd<30>(rng);
+      KU::HMat h = random_h<30>(rng, m);
+      KU::MVec r(m), y(m), hx(m);
+      for (int i = 0; i < m; ++i) {
+        r[i] = 0.1 + std::abs(rng.normal());
+        y[i] = rng.normal();
+        hx[i] = rng.normal();
+      }
+      std::vector<int> rows;
+      for (int i = 0; i < m; ++i)
+        if ((subset >> i) & 1u) rows.push_back(i);
+      const int ms = static_cast<int>(rows.size());
+      Eigen::MatrixXd hs(ms, 30), rs = Eigen::MatrixXd::Zero(ms, ms);
+      Eigen::VectorXd nus(ms);
+      for (int j = 0; j < ms; ++j) {
+        hs.row(j) = h.row(rows[j]);
+        rs(j, j) = r[rows[j]];
+        nus[j] = y[rows[j]] - hx[rows[j]];
+      }
+      const Eigen::MatrixXd ss = hs * Eigen::MatrixXd(p0) * hs.transpose() + rs;
+      const double ref = nus.dot(ss.inverse() * nus);
+      Eigen::Matrix<double, 30, 1> x = Eigen::Matrix<double, 30, 1>::Zero(), x_plain = x;
+      Eigen::Matrix<double, 30, 30> p = p0, p_plain = p0;
+      KU with, plain;
+      with.method = plain.method = method;
+      with.subset = subset;
+      ASSERT_TRUE(with.apply(&x, &p, y, hx, h, r)) << with.error;
+      ASSERT_TRUE(plain.apply(&x_plain, &p_plain, y, hx, h, r)) << plain.error;
+      EXPECT_NEAR(with.subset_nis, ref, 1e-12 * ref) << std::hex << subset;
+      EXPECT_EQ(with.subset_rows, ms);
+      EXPECT_EQ(plain.subset_rows, 0);
+      EXPECT_EQ(plain.subset_nis, 0.0);
+      EXPECT_EQ(x, x_plain);
+      EXPECT_EQ(p, p_plain);
+      if (subset == 0x1FFFFu) {  // all rows: the joint NIS
+        EXPECT_NEAR(with.subset_nis, with.nis, 1e-11 * with.nis);
+      }
+    }
+}
+
+TEST(CovarianceUpdate, SubsetNisLeavesOutAMaskedRow) {
+  // A row of H that is zero (Ekf::update masks a NaN that way, with y = h) is not counted.
+  using KU = KalmanUpdate<30>;
+  math::NormalStream rng(77);
+  const Eigen::Matrix<double, 30, 30> p0 = random_spd<30>(rng);
+  KU::HMat h = random_h<30>(rng, 4);
+  KU::MVec r = KU::MVec::Constant(4, 0.5), y(4), hx(4);
+  for (int i = 0; i < 4; ++i) y[i] = hx[i] = rng.normal();
+  y[0] += 1.0;
+  h.row(2).setZero();
+  Eigen::Matrix<double, 30, 1> x = Eigen::Matrix<double, 30, 1>::Zero();
+  Eigen::Matrix<double, 30, 30> p = p0;
+  KU update;
+  update.subset = 0xFu;
+  ASSERT_TRUE(update.apply(&x, &p, y, hx, h, r)) << update.error;
+  EXPECT_EQ(update.subset_rows, 3);
+  EXPECT_GT(update.subset_nis, 0.0);
 }
 
 TEST(CovarianceUpdate, SequentialAndJointUpdatesAgreeToRoundOffOverAFilterLikeSequence) {

@@ -217,5 +217,15 @@ TEST_F(SmootherModelTest, AStoppedFilterIsNotSmoothed) {
   EXPECT_NE(s.error.find("S not positive definite"), std::string::npos);
 }
 
+TEST_F(SmootherModelTest, ARestartedFilterIsNotSmoothed) {
+  // The time updates do not chain across a restart (FilterVariant::restart_on_failure).
+  FilterOutput filtered;
+  filtered.restart_time = {1.668};
+  filtered.restart_error = {"covariance P lost positive definiteness"};
+  const SmootherOutput s = smooth_rts(*model_, EkfSettings{}, filtered, FilterCheckpoints{});
+  EXPECT_FALSE(s.ok);
+  EXPECT_EQ(s.error, "the filter restarted at t = 1.6680 s: not smoothed");
+}
+
 }  // namespace
 }  // namespace ridesense::estimation

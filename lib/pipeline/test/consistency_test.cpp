@@ -1,6 +1,7 @@
 #include "pipeline/consistency.h"
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -150,6 +151,45 @@ TEST_F(ConsistencyFileTest, NeesIsReadWhenTheFileHasItAndAWrongShapeIsAnError) {
     ADD_FAILURE() << "a NEES of 3 rows for 4 updates was accepted";
   } catch (const io::Hdf5Error& e) {
     EXPECT_NE(std::string(e.what()).find("nees"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(ConsistencyFileTest, TheSensorsNisIsWrittenAndReadWithItsRowCountAndABadCountIsAnError) {
+  const estimation::MeasurementSet set = estimation::estimator_measurements(1);
+  const int m = set.size();
+  estimation::FilterOutput out = output(4, {13.0}, m);
+  out.sensor_nis = {2.0, 6.0, 4.0, 8.0};
+  out.sensor_rows = 4;
+  const std::string path = (dir_ / "sensors.h5").string();
+  write_estimate_file(path, out, set, provenance());
+  const auto c = read_run_consistency(path);
+  ASSERT_TRUE(c && c->sensor_nis);
+  EXPECT_EQ(c->sensor_nis->expected, 4.0);
+  EXPECT_DOUBLE_EQ(c->sensor_nis->mean, 5.0);
+  EXPECT_EQ(c->sensor_nis->updates, 4u);
+  EXPECT_DOUBLE_EQ(c->nis.mean, 13.0);
+  // Without sensor rows (an older file): no sensor statistic.
+  const std::string old = (dir_ / "old.h5").string();
+  write_estimate_file(old, output(4, {13.0}, m), set, provenance());
+  ASSERT_TRUE(read_run_consistency(old).has_value());
+  EXPECT_FALSE(read_run_consistency(old)->sensor_nis.has_value());
+  // A row count beyond the file's m is refused, naming the file, the table and the value.
+  io::Hdf5Writer w((dir_ / "bad.h5").string());
+  w.set_format(kEstimateFormat, kEstimateFormatVersion);
+  const std::vector<double> nis = {3.0, 5.0}, innovation(2 * 3, 0.0);
+  w.write_table("/innovation/innovation", 2, 3, innovation.data(), {"a", "b", "c"}, {"m", "m", "m"});
+  w.write_table("/innovation/nis", 2, 1, nis.data(), {"nis"}, {"-"});
+  w.write_table("/innovation/nis_sensors", 2, 1, nis.data(), {"nis_sensors"}, {"-"});
+  w.set_attribute("/innovation/nis_sensors", "rows", std::int64_t{4});
+  w.commit();
+  try {
+    (void)read_run_consistency((dir_ / "bad.h5").string());
+    ADD_FAILURE() << "4 sensor rows of 3 measurement rows were accepted";
+  } catch (const io::Hdf5Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("bad.h5"), std::string::npos) << what;
+    EXPECT_NE(what.find("/innovation/nis_sensors"), std::string::npos) << what;
+    EXPECT_NE(what.find("rows = 4, expected 1 to 3"), std::string::npos) << what;
   }
 }
 

@@ -402,7 +402,9 @@ TEST_F(ReportTest, PaperEstimatorTangentialReferenceAndFurtherSetsAreBlocksCheck
   io::write_file_atomically((sweep / "logs" / "1.log").string(),
                             "FAILED imu " + ids[1] + ": the filter stopped at t = 1.2 s: max |P| not finite\n"
                             "ekf-run: FAILED imu " + ids[1] + ": the filter stopped at t = 1.2 s: max |P| not finite\n"
-                            "FAILED imu+deflection " + ids[1] + ": it has its estimate, so this is not a reason\n");
+                            "FAILED imu+deflection " + ids[1] + ": it has its estimate, so this is not a reason\n"
+                            "RESTARTED imu+deflection " + ids[0] + ": 1 restart of the filter, the first at t = "
+                            "1.6680 s (covariance P lost positive definiteness)\n");
   io::write_file_atomically((sweep / "logs" / "2.log").string(), "fitmodel: v6.yaml: cannot read the file\n");
 
   ReportOptions o;
@@ -467,6 +469,14 @@ TEST_F(ReportTest, PaperEstimatorTangentialReferenceAndFurtherSetsAreBlocksCheck
   EXPECT_NE(md.find(ids[1] + " (the filter stopped at t = 1.2 s: max \\|P\\| not finite)"), std::string::npos);  // a cell
   EXPECT_NE(md.find("beyond the paper's 5 (3 sets, p6-p8), pooled"), std::string::npos);
   EXPECT_NE(md.find("33 in all"), std::string::npos);
+  // A run estimated with a restart of the filter is listed, with what the log says (and not missing).
+  const std::string p8_both = (root / "perturbation" / "p8" / "imu+deflection").string();
+  ASSERT_EQ(report.restarted.count(p8_both), 1u);
+  EXPECT_EQ(report.restarted.at(p8_both).at(ids[0]),
+            "1 restart of the filter, the first at t = 1.6680 s (covariance P lost positive definiteness)");
+  EXPECT_EQ(report.restarted.size(), 1u);
+  EXPECT_NE(md.find("## Runs on which the filter restarted (divergence recovery; estimated, in the means)\n\n1 in all."),
+            std::string::npos) << md;
   EXPECT_NE(md.find("## The paper-faithful estimator"), std::string::npos);
   EXPECT_NE(md.find("### Table 10: RMSE, symmetric runs"), std::string::npos);  // inside a section
 

@@ -161,18 +161,18 @@ TEST(ConsistencyTable, FractionsBandsAndAStatisticWithoutRuns) {
   const evaluation::Table t = consistency_table({row}, "Consistency");
   const std::string md = t.markdown();
   EXPECT_NE(md.find("\n| 2 (imu+deflection) | all | 24 | 9 | 0.98 | 1.7 | 23/24 (96 %) | 3/24 (12 %) | 0.81-1.23 | "
-                    "n/a | n/a | n/a | n/a | n/a |\n"),
+                    "n/a | n/a | n/a | n/a | n/a | n/a | n/a | n/a | n/a | n/a | n/a |\n"),
             std::string::npos)
       << md;
   const std::string csv = t.csv();
   EXPECT_EQ(csv.substr(csv.find('\n') + 1),
             "imu+deflection,all,24,24,9,0.95833333333333337,0.125,0.97999999999999998,1.7,0.81000000000000005,"
-            "1.23,0,,,,,,,\n");
+            "1.23,0,,,,,,,,0,,,,,,,\n");
   EXPECT_EQ(t.json(),
             "{\"estimator2\": {\"all\": {\"runs\": 24, \"nis\": {\"runs\": 24, \"expected\": 9, "
             "\"fraction_within_factor_two\": 0.95833333333333337, \"fraction_in_chi2_band\": 0.125, "
             "\"ratio_median\": 0.97999999999999998, \"ratio_max\": 1.7, \"band_low_min\": 0.81000000000000005, "
-            "\"band_high_max\": 1.23}, \"nees\": null}}}");
+            "\"band_high_max\": 1.23}, \"nees\": null, \"nis_sensors\": null}}}");
 }
 
 TEST(GroupTable, MarkdownAndCsvKeepTheirOwnColumnOrder) {

@@ -1,6 +1,8 @@
 // evaluate: RMSE of estimate files against their reference runs, grouped and aggregated (paper
 // section 5); `report` builds every table of the paper from a results folder, ours beside theirs.
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <cstdlib>
 #include <iostream>
 
@@ -20,6 +22,7 @@
 #include "pipeline/evaluate.h"
 #include "pipeline/parallel_for.h"
 #include "pipeline/report.h"
+#include "pipeline/run_scores.h"
 #include "pipeline/tables.h"
 
 namespace {
@@ -103,6 +106,29 @@ int main(int argc, char** argv) {
   tab->add_option("--csv", csv_path, "also write the group table as CSV here");
   tab->add_option("--runs-csv", runs_csv_path, "also write the per-run errors as CSV here");
 
+  // evaluate score (issue 16, docs/evaluate.md "Score files").
+  std::vector<std::string> score_folders;
+  std::string score_reference = "data/reference";
+  bool remove_estimates = false;
+  int score_jobs = pipeline::default_jobs();
+  auto* sco = app.add_subcommand(
+      "score",
+      "the per-run errors `evaluate report` takes from a sweep folder (RMSE and max |error|, absolute and "
+      "relative to the steady state), computed as the report does, into <estimator folder>/scores.tsv; the "
+      "report then reads that file instead of the estimate files, with the same result (docs/evaluate.md, "
+      "\"Score files\"). The sweep scripts' --scores-only runs this in each job");
+  sco->add_option("folders", score_folders,
+                  "estimator folders (holding the *.h5 estimate files) or folders of <estimator>/ sub-folders "
+                  "(each scored); a folder without estimate files whose scores.tsv lists files keeps it")
+      ->required();
+  sco->add_option("--reference", score_reference, "folder of the reference files the estimates were made from")
+      ->capture_default_str();
+  sco->add_flag("--remove-estimates", remove_estimates,
+                "delete the estimate files scored once their score file is written (sweeps: keep the scores only)");
+  sco->add_option("-j,--jobs", score_jobs, "files read and scored in parallel (threads; default: the machine's cores)")
+      ->capture_default_str()
+      ->check(apps::at_least(1));
+
   // evaluate comfort (issue 15, docs/comfort.md).
   std::vector<std::string> comfort_estimates;
   std::string comfort_reference = "data/reference", comfort_vehicle = "configs/vehicle.yaml";
@@ -181,6 +207,46 @@ int main(int argc, char** argv) {
       if (!comfort_runs_csv.empty()) io::write_file_atomically(comfort_runs_csv, runs_table.csv());
       return 0;
     }
+    if (*sco) {
+      pipeline::ReferenceSet refs(score_reference);
+      std::vector<std::string> folders;  // the estimator folders, all found before any is written
+      for (const auto& f : score_folders) {
+        if (!std::filesystem::is_directory(f))
+          throw std::invalid_argument(f + ": no such folder (expected an estimator folder or a folder of them)");
+        if (pipeline::is_estimator_folder(f)) {
+          folders.push_back(f);
+          continue;
+        }
+        std::vector<std::string> subs;
+        for (const auto& e : std::filesystem::directory_iterator(f))
+          if (e.is_directory()) subs.push_back(e.path().string());
+        std::sort(subs.begin(), subs.end());
+        if (subs.empty())
+          throw std::invalid_argument(f + ": no estimate files (*.h5) and no estimator folders in it");
+        for (const auto& sub : subs)
+          for (const auto& e : std::filesystem::directory_iterator(sub))
+            if (e.is_directory())
+              throw std::invalid_argument(sub + " holds folders (expected estimator folders of *.h5 files in " + f +
+                                          "; give each folder of them, e.g. " + sub + ")");
+        folders.insert(folders.end(), subs.begin(), subs.end());
+      }
+      for (const auto& folder : folders) {
+        const std::string path = pipeline::scores_path(folder);
+        if (pipeline::estimate_files_of(folder).empty() && pipeline::scored_file_count(folder) > 0) {
+          std::cout << "evaluate: " << folder << ": no estimate files; kept " << path << "\n";
+          continue;
+        }
+        pipeline::EvaluateOptions eo;
+        eo.jobs = score_jobs;
+        const pipeline::FolderScores scores = pipeline::score_folder(folder, refs, eo);
+        io::write_file_atomically(path, pipeline::scores_text(scores, refs), "score file");
+        if (remove_estimates)
+          for (const auto& f : scores.files) std::filesystem::remove(std::filesystem::path(folder) / f.name);
+        std::cout << "evaluate: " << folder << ": " << scores.files.size() << " estimate files (" << scores.runs.size()
+                  << " runs) scored into " << path << (remove_estimates ? ", the estimates removed" : "") << "\n";
+      }
+      return 0;
+    }
     if (*rep) {
       // The output folder first (a file in the way, a read-only folder fail here, exit 1), then
       // the results; the progress lines go to stdout, so that an error is the only line on stderr.
@@ -194,15 +260,11 @@ int main(int argc, char** argv) {
       return problems.empty() ? 0 : apps::kExitRunFailed;
     }
     pipeline::ReferenceSet refs(reference_dir);
-    std::vector<std::string> files;
-    for (const auto& e : estimates) {
-      const auto more = pipeline::estimate_files_in(e);
-      files.insert(files.end(), more.begin(), more.end());
-    }
     pipeline::group_label(pipeline::EvaluatedRun{}, group_by);  // unknown field: fail before reading
     pipeline::EvaluateOptions options;
     options.check_fingerprint = !no_fingerprint;
-    const auto runs = pipeline::evaluate_estimates(files, refs, options);
+    // Estimator folders through their score files where current (a sweep run with --scores-only).
+    const auto runs = pipeline::evaluate_estimates_or_scores(estimates, refs, options);
     const auto rows = pipeline::group_runs(runs, group_by, relative);
     const evaluation::Table table = pipeline::group_table(rows, group_by);
     std::cout << (relative ? "RMSE relative to the steady state" : "RMSE") << ", " << runs.size()

@@ -152,14 +152,14 @@ ekf_run_tangential() {
 stage ekf-run-tangential sweep ekf_run_tangential
 # 25 sets: p1-p5 are the paper's (set k depends only on the seed and k, so these are the same
 # vehicles as with --sets 5), p6-p25 are pooled apart in the report.
-stage perturbation sweep ./scripts/sweep_perturbation.sh --sets 25 --jobs "${jobs}"
-stage noise sweep ./scripts/sweep_noise.sh --jobs "${jobs}"
-stage tuning sweep ./scripts/sweep_tuning.sh --jobs "${jobs}"
+stage perturbation sweep ./scripts/sweep_perturbation.sh --sets 25 --scores-only --jobs "${jobs}"
+stage noise sweep ./scripts/sweep_noise.sh --scores-only --jobs "${jobs}"
+stage tuning sweep ./scripts/sweep_tuning.sh --scores-only --jobs "${jobs}"
 # The paper's filter on the paper's 5 sets only (Tables 12-13 of its section); the 20 more are the
 # default estimator's robustness statistic. Set k's file does not depend on --sets.
-stage perturbation-paper sweep ./scripts/sweep_perturbation.sh --sets 5 --tuning models/tuning_paper.yaml \
+stage perturbation-paper sweep ./scripts/sweep_perturbation.sh --sets 5 --scores-only --tuning models/tuning_paper.yaml \
   --results results/paper_estimator --jobs "${jobs}"
-stage noise-paper sweep ./scripts/sweep_noise.sh --tuning models/tuning_paper.yaml --results results/paper_estimator \
+stage noise-paper sweep ./scripts/sweep_noise.sh --scores-only --tuning models/tuning_paper.yaml --results results/paper_estimator \
   --jobs "${jobs}"
 # The random-road study (docs/roads.md): 32 ISO 8608 roads of 20 s, with the end-stops on
 # (configs/vehicle_endstops.yaml), both estimators and the smoother; scored in the report's

@@ -45,10 +45,11 @@ noise_jobs() {
       for est in "${estimators[@]}"; do
         # Two jobs share each --out folder: each returns its estimator's folder only.
         rs_sweep_files --return "${rs_sweep_results}/noise/${kind}-${scale}/${est}"
-        printf '%q %q --model %q --tuning %q --estimator %s --%s-noise-scale %s --out %q --states-only --jobs 1 --quiet\n' \
-          "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
-          "${rs_sweep_tuning}" "${est}" "${kind}" "${scale}" \
-          "${rs_sweep_results}/noise/${kind}-${scale}"
+        rs_sweep_print_job "${rs_sweep_results}/noise/${kind}-${scale}/${est}" "$(
+          printf '%q %q --model %q --tuning %q --estimator %s --%s-noise-scale %s --out %q --states-only --jobs 1 --quiet' \
+            "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
+            "${rs_sweep_tuning}" "${est}" "${kind}" "${scale}" \
+            "${rs_sweep_results}/noise/${kind}-${scale}")"
       done
     done
   done

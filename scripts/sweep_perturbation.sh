@@ -70,11 +70,12 @@ perturbation_jobs() {
       --return "${pdir}/reduced_p${k}.yaml" --return "${rs_sweep_results}/perturbation/p${k}"
     # --samples '': no fit samples CSV; its default path (results/fit/samples.csv) is one file for
     # every job, and two jobs writing it at once collide on its temporary name.
-    printf '%q fit --vehicle %q --out %q --samples "" && ' "${rs_sweep_bin}/fitmodel" \
-      "${pdir}/vehicle_p${k}.yaml" "${pdir}/reduced_p${k}.yaml"
-    printf '%q %q --model %q --tuning %q --allow-model-mismatch --out %q --states-only --jobs 1 --quiet\n' \
-      "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${pdir}/reduced_p${k}.yaml" \
-      "${rs_sweep_tuning}" "${rs_sweep_results}/perturbation/p${k}"
+    rs_sweep_print_job "${rs_sweep_results}/perturbation/p${k}" "$(
+      printf '%q fit --vehicle %q --out %q --samples "" && ' "${rs_sweep_bin}/fitmodel" \
+        "${pdir}/vehicle_p${k}.yaml" "${pdir}/reduced_p${k}.yaml"
+      printf '%q %q --model %q --tuning %q --allow-model-mismatch --out %q --states-only --jobs 1 --quiet' \
+        "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${pdir}/reduced_p${k}.yaml" \
+        "${rs_sweep_tuning}" "${rs_sweep_results}/perturbation/p${k}")"
   done
 }
 rs_sweep_write_jobs perturbation perturbation_jobs

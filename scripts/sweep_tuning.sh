@@ -58,9 +58,10 @@ rs_sweep_inputs "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}
   "${rs_sweep_tuning}" configs/paper_tables.yaml
 job() {  # <option> <entry> <value>
   rs_sweep_files --return "${rs_sweep_results}/tuning/$2-$3"
-  printf '%q %q --model %q --tuning %q --estimator %s --%s %s --out %q --states-only --jobs 1 --quiet\n' \
-    "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
-    "${rs_sweep_tuning}" "${estimator}" "$1" "$3" "${rs_sweep_results}/tuning/$2-$3"
+  rs_sweep_print_job "${rs_sweep_results}/tuning/$2-$3" "$(
+    printf '%q %q --model %q --tuning %q --estimator %s --%s %s --out %q --states-only --jobs 1 --quiet' \
+      "${rs_sweep_bin}/ekf-run" "${rs_sweep_data}" "${rs_sweep_models}/reduced.yaml" \
+      "${rs_sweep_tuning}" "${estimator}" "$1" "$3" "${rs_sweep_results}/tuning/$2-$3")"
 }
 tuning_jobs() {
   local v

@@ -23,6 +23,7 @@ set(ridesense_cli_tests
   plot_estimates
   sweeps
   evaluate
+  scores
 )
 
 # The sanitized binaries run several times slower: cli_determinism and cli_ekf_interrupt took

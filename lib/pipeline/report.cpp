@@ -26,6 +26,7 @@
 #include "pipeline/evaluate.h"
 #include "pipeline/parallel_for.h"
 #include "pipeline/road_report.h"
+#include "pipeline/run_scores.h"
 #include "pipeline/tables.h"
 
 namespace ridesense::pipeline {
@@ -47,12 +48,6 @@ ReportTable rendered(const evaluation::Table& table, std::string runs_csv = "", 
   t.json = table.json();
   t.runs_csv = std::move(runs_csv);
   return t;
-}
-
-/// Estimate files under <dir>/<estimator>/ for every estimator sub-folder present (sorted).
-std::vector<std::string> estimates_under(const fs::path& dir) {
-  if (!fs::is_directory(dir)) return {};
-  return estimate_files_in(dir.string());
 }
 
 ReportTable missing_table(std::string key, std::string title, std::string why) {
@@ -194,11 +189,12 @@ std::vector<EvaluatedRun> evaluate_folder(const fs::path& dir, ReferenceSet& ref
     if (!fs::is_directory(sub)) continue;
     for (const auto& f : fs::directory_iterator(sub))
       if (f.path().extension() == ".h5") has_files = true;
+    if (scored_file_count(sub.string()) > 0) has_files = true;  // a sweep run with --scores-only
   }
   if (has_files) {
-    EvaluateOptions eo;
-    eo.jobs = jobs;
-    runs = evaluate_estimates(estimates_under(dir), refs, eo);
+    // From each estimator folder's score file where it is current, else its estimates (the same
+    // runs either way: pipeline/run_scores.h).
+    runs = evaluate_estimator_folders(dir.string(), refs, jobs);
     report->runs[dir.string()] = runs.size();
     if (log) *log << "evaluate: " << dir.string() << ": " << runs.size() << " estimate files\n";
   }

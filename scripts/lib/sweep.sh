@@ -25,6 +25,7 @@ rs_sweep_tuning=""  # empty: <models>/tuning.yaml (set by rs_sweep_parse_args)
 rs_sweep_bin=build/apps
 rs_sweep_list_only=0
 rs_sweep_retry_failed=0
+rs_sweep_scores_only=0  # --scores-only: each job scores its folder and deletes its estimate files
 rs_sweep_jobs_file=""  # set by rs_sweep_write_jobs
 rs_sweep_jobs_given=0  # 1 if --jobs was given (remote mode: slots on every host, else N/host)
 rs_sweep_remote=""     # --remote: GNU parallel's sshloginfile; empty: local mode
@@ -49,6 +50,10 @@ rs_sweep_usage() {
   --bin DIR       folder of the ridesense executables (default: build/apps)
   --list          print the job list and exit (nothing is run)
   --retry-failed  run again the jobs the joblog records as failed
+  --scores-only   each job, after ekf-run, scores its folder (evaluate score: the per-run
+                  errors the report reads, into <estimator folder>/scores.tsv) and deletes its
+                  estimate files: a few kB a folder instead of MBs a run. `evaluate report`
+                  gives the same tables. Without it the estimates stay (docs/sweeps.md)
   --remote FILE   run the jobs on the hosts of FILE (GNU parallel's --sshloginfile: one
                   sshlogin a line, e.g. "4/node01" for 4 jobs there) without a shared file
                   system: parallel copies each job's inputs there and brings its results and
@@ -89,6 +94,7 @@ rs_sweep_parse_args() {
       --bin) rs_need_value "${tag}" "$1" $#; rs_sweep_bin="$2"; shift ;;
       --list) rs_sweep_list_only=1 ;;
       --retry-failed) rs_sweep_retry_failed=1 ;;
+      --scores-only) rs_sweep_scores_only=1 ;;
       --remote) rs_need_value "${tag}" "$1" $#; rs_sweep_remote="$2"; shift ;;
       --ssh) rs_need_value "${tag}" "$1" $#; rs_sweep_ssh="$2"; shift ;;
       --remote-workdir) rs_need_value "${tag}" "$1" $#; rs_sweep_remote_workdir="$2"; shift ;;
@@ -146,6 +152,7 @@ rs_sweep_require() {
   local tag="$1" p
   shift
   ((rs_sweep_list_only)) && return 0
+  ((rs_sweep_scores_only)) && set -- "$@" "${rs_sweep_bin}/evaluate"
   for p in "$@"; do
     [[ -e "${p}" ]] || rs_bad_input_die "${tag}" "${p}: missing (run scripts/reproduce.sh, or pass --data/--models/--bin)"
   done
@@ -156,6 +163,26 @@ rs_sweep_require() {
 # root. Remote mode copies them to every host once, before its first job (parallel --basefile).
 rs_sweep_inputs() {
   rs_sweep_input_files+=("$@")
+  ((!rs_sweep_scores_only)) || rs_sweep_input_files+=("${rs_sweep_bin}/evaluate")
+}
+
+# rs_sweep_print_job <folder> <job>: prints the job line that writes <folder> (ekf-run's --out, or
+# one estimator folder of it). With --scores-only the line also removes the folder's old score
+# files first (the job makes them again), and after the job, if the folder exists, scores it
+# (evaluate score --remove-estimates: the score files are written, synced and renamed before the
+# estimates are deleted); the line's exit status stays the job's (a failed scoring fails it too).
+# A job that made no folder is not scored, so its log's last line still says why.
+rs_sweep_print_job() {
+  local folder="$1" job="$2"
+  if ((!rs_sweep_scores_only)); then
+    printf '%s\n' "${job}"
+    return
+  fi
+  local q
+  q="$(printf '%q' "${folder}")"
+  # shellcheck disable=SC2016  # $? and $s belong to the job's shell
+  printf 'rm -f -- %s/scores.tsv %s/*/scores.tsv && %s; s=$?; if [[ -d %s ]]; then %q score %s --reference %q --remove-estimates --jobs 1 || exit; fi; exit "$s"\n' \
+    "${q}" "${q}" "${job}" "${q}" "${rs_sweep_bin}/evaluate" "${q}" "${rs_sweep_data}"
 }
 
 # rs_sweep_files [--transfer <path>]... [--return <path>]...: the files of the job that the job

@@ -853,6 +853,24 @@ E id=E08 what="truncated estimate in a results folder, evaluate report" file=res
   -- "$BIN/evaluate" report --results res_e08 --reference ref --paper $P --out out/E08
 E id=E09 what="estimates folder missing" file=no_such_folder: place="no such file or folder" value=- \
   -- "${EVT[@]}" no_such_folder
+# Score files (evaluate score, docs/evaluate.md "Score files"): one of another dataset, a malformed
+# line; evaluate score on a missing folder, on one without estimates, on a folder of folders.
+mkdir -p sc_e10 && cp -r res/baseline/imu sc_e10/ \
+  && "$BIN/evaluate" score sc_e10/imu --reference ref --remove-estimates >/dev/null \
+  && sed -i 's/^\(run\t[^\t]*\t[^\t]*\t[^\t]*\t[^\t]*\t\)[^\t]*/\10000000000000000/' sc_e10/imu/scores.tsv \
+  || fail "setup of E10: evaluate score failed"
+E id=E10 what="score file of another reference dataset (its fingerprint)" file=sc_e10/imu/scores.tsv: place="scored against a reference with fingerprint" value="'0000000000000000'" \
+  -- "${EVT[@]}" sc_e10/imu
+mkdir -p sc_e11/imu && printf 'format\tridesense-scores\nversion\t1\nrun\t%s.h5\t%s\timu\n' $ID $ID >sc_e11/imu/scores.tsv
+E id=E11 what="score file: a run line with 4 fields" file=sc_e11/imu/scores.tsv:3: place="4 fields" value="a run line has 30" \
+  -- "${EVT[@]}" sc_e11/imu
+E id=E12 what="evaluate score: folder missing" file=no_such_folder: place="no such folder" value=- \
+  -- "$BIN/evaluate" score no_such_folder --reference ref
+mkdir -p sc_e13
+E id=E13 what="evaluate score: a folder without estimate files or estimator folders" file=sc_e13: place="no estimate files (*.h5) and no estimator folders" value=- \
+  -- "$BIN/evaluate" score sc_e13 --reference ref
+E id=E14 what="evaluate score: a folder of folders of estimator folders (results/perturbation)" file=res/baseline place="holds folders" value=- \
+  -- "$BIN/evaluate" score res --reference ref
 
 # --- 9. open-loop files (HDF5, format ridesense-openloop) and other results read by evaluate ---
 EVR=("$BIN/evaluate" report --reference ref --paper $P)

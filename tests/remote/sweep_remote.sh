@@ -12,7 +12,10 @@
 #     folders are removed from the hosts at the end; a rerun with nothing left copies nothing;
 #   - a perturbation sweep (a file transferred per job, two results returned per job) whose
 #     results of one job fail to come back fails naming that job, which its rerun then runs (and
-#     only it); its models and estimates equal the local sweep's.
+#     only it); its models and estimates equal the local sweep's;
+#   - a noise sweep with --scores-only: evaluate is copied to the hosts, each job's score file
+#     comes back without its estimates, with the runs' numbers `evaluate score` gives locally on
+#     the local sweep's estimates, and a rerun runs nothing.
 # The checkouts are copies of scripts/ and configs/ with build/apps a symlink to the build.
 set -euo pipefail
 # shellcheck source-path=SCRIPTDIR source=../cli/common.sh
@@ -20,7 +23,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/../cli/common.sh" "$@"   # MBSIM, ROOT, T
 BIN=$(dirname "$MBSIM")
 command -v parallel >/dev/null || { echo "SKIP: GNU parallel is not installed" >&2; exit "$SKIP_CODE"; }
 command -v rsync >/dev/null || { echo "SKIP: rsync is not installed (scripts/install_deps.sh)" >&2; exit "$SKIP_CODE"; }
-for tool in ekf-run fitmodel tuneq; do
+for tool in ekf-run fitmodel tuneq evaluate; do
   [[ -x $BIN/$tool ]] || fail "$BIN/$tool is not built"
 done
 
@@ -136,5 +139,23 @@ grep -q "2 jobs (1 already finished)" "$TMP/rerun.log" || fail "the rerun did no
 [[ $(entries_of "$JOBLOG" 1) == 1 && $(entries_of "$JOBLOG" 2) == 1 ]] || fail "expected one entry per job:"$'\n'"$(cat "$JOBLOG")"
 same_tree "$CO/results/perturbation" "$LOCAL/results/perturbation" "perturbation sweep"
 same_tree "$CO/models/perturbed" "$LOCAL/models/perturbed" "perturbed models"
+ls "$HOSTS"/host*/ridesense-sweeps >/dev/null 2>&1 && fail "work folders left on the hosts: $(ls -d "$HOSTS"/host*/ridesense-sweeps/*)"
+
+# --- noise sweep with --scores-only ---------------------------------------------------------------
+note "remote noise sweep with --scores-only (at ${SECONDS} s)"
+scripts/sweep_noise.sh --scores-only --results results_sc --remote two_hosts.txt --ssh "$SSH" 2>"$TMP/sc.log" \
+  || fail "the --scores-only sweep failed:"$'\n'"$(cat "$TMP/sc.log")"
+[[ $(find results_sc/noise -name '*.h5' | wc -l) == 0 ]] || fail "--scores-only: estimates came back"
+[[ $(find results_sc/noise -name scores.tsv | wc -l) == 6 ]] || fail "--scores-only: expected 6 score files back: $(find results_sc)"
+"$BIN/evaluate" score "$LOCAL"/results/noise/*/* --reference "$LOCAL/data/reference" >/dev/null 2>"$TMP/sc_local.log" \
+  || fail "evaluate score on the local sweep: $(cat "$TMP/sc_local.log")"
+for f in "$LOCAL"/results/noise/*/*/scores.tsv; do
+  rel=${f#"$LOCAL"/results/}
+  # the run lines: the same numbers (the file lines hold the estimates' times, another on each host)
+  cmp <(grep '^run' "$f") <(grep '^run' "results_sc/$rel") || fail "$rel: other scores remotely than locally"
+done
+scripts/sweep_noise.sh --scores-only --results results_sc --remote two_hosts.txt --ssh "$SSH" 2>"$TMP/sc2.log" \
+  || fail "the rerun of the --scores-only sweep failed:"$'\n'"$(cat "$TMP/sc2.log")"
+grep -q "6 jobs (6 already finished)" "$TMP/sc2.log" || fail "the rerun did not skip the jobs:"$'\n'"$(cat "$TMP/sc2.log")"
 ls "$HOSTS"/host*/ridesense-sweeps >/dev/null 2>&1 && fail "work folders left on the hosts: $(ls -d "$HOSTS"/host*/ridesense-sweeps/*)"
 echo "PASS: $TEST_NAME (${SECONDS} s)"

@@ -1,6 +1,8 @@
 #include "pipeline/evaluate.h"
 
+#include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -16,6 +18,7 @@
 #include "pipeline/ekf_run.h"
 #include "pipeline/generate.h"
 #include "pipeline/report.h"
+#include "pipeline/run_scores.h"
 #include "pipeline/tuneq.h"
 #include "reduced_fit/fit.h"
 
@@ -279,6 +282,96 @@ TEST_F(ReportTest, TheReportIsTheSameForEveryNumberOfJobsButItsOwnTime) {
     EXPECT_EQ(outputs[i].size(), outputs[0].size());
     for (const auto& [name, text] : outputs[0]) EXPECT_EQ(outputs[i][name], text) << name << ", run " << i;
   }
+}
+
+TEST_F(ReportTest, ScoreFilesGiveTheSameReportAsTheEstimatesAndAreNotUsedWhenStale) {
+  // A copy of the results whose sweep folders keep their score files only.
+  const fs::path copy = *dir_ / "scored";
+  fs::remove_all(copy);
+  fs::copy(*dir_ / "results", copy / "results", fs::copy_options::recursive);
+  ReferenceSet refs((*dir_ / "reference").string());
+  std::size_t scored = 0;
+  for (const char* sweep : {"perturbation", "noise", "tuning"})
+    for (const auto& set : fs::directory_iterator(copy / "results" / sweep))
+      for (const auto& folder : fs::directory_iterator(set.path())) {
+        const FolderScores s = score_folder(folder.path().string(), refs, {});
+        io::write_file_atomically(scores_path(folder.path().string()), scores_text(s, refs));
+        // the text reads back to the same runs, bit for bit
+        const auto back = read_scores(scores_path(folder.path().string()), folder.path().string(), refs);
+        ASSERT_TRUE(back.has_value());
+        ASSERT_EQ(back->runs.size(), s.runs.size());
+        EXPECT_TRUE(back->files == s.files);
+        for (std::size_t k = 0; k < s.runs.size(); ++k) {
+          EXPECT_EQ(back->runs[k].path, s.runs[k].path);
+          EXPECT_EQ(back->runs[k].estimator, s.runs[k].estimator);
+          for (int m = 0; m < kMetricCount; ++m) {
+            EXPECT_EQ(std::memcmp(&back->runs[k].errors.rmse[m], &s.runs[k].errors.rmse[m], sizeof(double)), 0);
+            EXPECT_EQ(std::memcmp(&back->runs[k].relative.max_abs[m], &s.runs[k].relative.max_abs[m], sizeof(double)), 0);
+          }
+        }
+        for (const auto& f : s.files) fs::remove(folder.path() / f.name);
+        scored += s.files.size();
+      }
+  EXPECT_EQ(scored, 3u * (2 + 2 + 1 + 1 + 2 + 1));  // 3 runs in each estimator folder: noise 2+2+1+1, p1 2, tuning 1
+  auto files_of = [&](const fs::path& results, const std::string& name) {
+    ReportOptions o;
+    o.results_dir = results.string();
+    o.reference_dir = (*dir_ / "reference").string();
+    o.paper_path = kSource + "/configs/paper_tables.yaml";
+    o.jobs = 2;
+    Report r = build_report(o);
+    r.timing.clear();
+    const fs::path out = *dir_ / name;
+    fs::remove_all(out);
+    write_report(r, out.string());
+    auto files = report_files(out);
+    fs::remove_all(out);
+    return files;
+  };
+  // The same folder names, so that the paths in the runs CSVs are the same.
+  const fs::path cwd = fs::current_path();
+  fs::current_path(*dir_);
+  const auto from_estimates = files_of("results", "out_estimates");
+  fs::current_path(copy);
+  const auto from_scores = files_of("results", "out_scores");
+  fs::current_path(cwd);
+  ASSERT_GT(from_estimates.size(), 10u);
+  EXPECT_EQ(from_scores.size(), from_estimates.size());
+  for (const auto& [name, text] : from_estimates) EXPECT_EQ(from_scores.at(name), text) << name;
+
+  // A score file of another dataset is refused, naming it.
+  const fs::path p1 = copy / "results" / "perturbation" / "p1" / "imu";
+  std::ifstream in(scores_path(p1.string()));
+  std::string text(std::istreambuf_iterator<char>(in), {});
+  const std::string fingerprint = refs.get(refs.ids().front()).fingerprint;
+  std::string other = text;
+  for (std::size_t at = other.find(fingerprint); at != std::string::npos; at = other.find(fingerprint))
+    other.replace(at, fingerprint.size(), "0000000000000000");
+  io::write_file_atomically(scores_path(p1.string()), other);
+  try {
+    evaluate_estimator_folders((copy / "results" / "perturbation" / "p1").string(), refs, 1);
+    ADD_FAILURE() << "a score file of another dataset was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(scores_path(p1.string())), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'0000000000000000'"), std::string::npos) << e.what();
+  }
+  // With the estimates there, a score file that does not list them as they are is not used.
+  io::write_file_atomically(scores_path(p1.string()), text);
+  const fs::path orig = *dir_ / "results" / "perturbation" / "p1" / "imu";
+  const auto estimates = evaluate_estimator_folders((*dir_ / "results" / "perturbation" / "p1").string(), refs, 1);
+  for (const auto& e : fs::directory_iterator(orig)) fs::copy_file(e.path(), p1 / e.path().filename());
+  std::string wrong = text;  // every run's numbers changed: used, they would show
+  for (std::size_t at = wrong.find("\t0."); at != std::string::npos; at = wrong.find("\t0.", at + 1)) wrong[at + 1] = '7';
+  io::write_file_atomically(scores_path(p1.string()), wrong);
+  auto runs = evaluate_estimator_folder(p1.string(), refs, {}).runs;
+  ASSERT_EQ(runs.size(), 3u);
+  EXPECT_NE(runs[0].errors.rmse[int(Metric::kPitch)], estimates[0].errors.rmse[int(Metric::kPitch)]);  // current: read
+  fs::last_write_time(p1 / fs::path(runs[0].path).filename(), fs::file_time_type::clock::now() - std::chrono::hours(1));
+  runs = evaluate_estimator_folder(p1.string(), refs, {}).runs;
+  ASSERT_EQ(runs.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k)
+    EXPECT_EQ(runs[k].errors.rmse[int(Metric::kPitch)], estimates[k].errors.rmse[int(Metric::kPitch)]);  // stale: estimates
+  fs::remove_all(copy);
 }
 
 TEST_F(ReportTest, ReferencePartsReadOnlyTheTablesAskedForWithTheSameValues) {

@@ -1,0 +1,234 @@
+#include "pipeline/run_scores.h"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cinttypes>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace ridesense::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> split_tabs(const std::string& line) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t tab = line.find('\t', start);
+    out.push_back(line.substr(start, tab == std::string::npos ? std::string::npos : tab - start));
+    if (tab == std::string::npos) return out;
+    start = tab + 1;
+  }
+}
+
+void append_number(double v, std::string* out) {
+  char b[40];
+  std::snprintf(b, sizeof b, "\t%.17g", v);
+  *out += b;
+}
+
+/// The four groups of six numbers of a run, in the file's order.
+std::array<MetricValues*, 4> value_groups(EvaluatedRun& r) {
+  return {&r.errors.rmse, &r.errors.max_abs, &r.relative.rmse, &r.relative.max_abs};
+}
+
+constexpr std::size_t kRunFields = 6 + 4 * kMetricCount;
+
+}  // namespace
+
+std::string scores_path(const std::string& estimator_folder) {
+  return (fs::path(estimator_folder) / kScoresFileName).string();
+}
+
+std::vector<ScoredFile> estimate_files_of(const std::string& folder) {
+  std::vector<ScoredFile> files;
+  for (const auto& e : fs::directory_iterator(folder)) {
+    if (e.path().extension() != ".h5") continue;
+    struct stat st {};
+    if (::stat(e.path().c_str(), &st) != 0) continue;  // removed meanwhile
+    if (!S_ISREG(st.st_mode)) continue;
+    ScoredFile f;
+    f.name = e.path().filename().string();
+    f.size = static_cast<std::uintmax_t>(st.st_size);
+    f.mtime_ns = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
+    files.push_back(std::move(f));
+  }
+  std::sort(files.begin(), files.end(), [](const ScoredFile& a, const ScoredFile& b) { return a.name < b.name; });
+  return files;
+}
+
+FolderScores score_folder(const std::string& folder, ReferenceSet& references, const EvaluateOptions& options) {
+  FolderScores s;
+  s.files = estimate_files_of(folder);
+  std::vector<std::string> paths;
+  for (const auto& f : s.files) paths.push_back((fs::path(folder) / f.name).string());
+  s.runs = evaluate_estimates(paths, references, options);
+  return s;
+}
+
+bool is_estimator_folder(const std::string& folder) {
+  return fs::is_directory(folder) && (fs::exists(scores_path(folder)) || !estimate_files_of(folder).empty());
+}
+
+FolderScores evaluate_estimator_folder(const std::string& folder, ReferenceSet& references, const EvaluateOptions& options) {
+  const std::vector<ScoredFile> present = estimate_files_of(folder);
+  std::optional<FolderScores> scored;
+  if (fs::exists(scores_path(folder))) {
+    scored = read_scores(scores_path(folder), folder, references, options.check_fingerprint);
+    if (!scored && present.empty())
+      throw std::invalid_argument(scores_path(folder) + ": a score file of another version (this evaluate writes " +
+                                  std::to_string(kScoresFormatVersion) + ") and no estimate files to score again; "
+                                  "re-run the sweep's job");
+    if (scored && !present.empty() && scored->files != present) scored.reset();  // stale: the estimates count
+  }
+  return scored ? std::move(*scored) : score_folder(folder, references, options);
+}
+
+std::vector<EvaluatedRun> evaluate_estimates_or_scores(const std::vector<std::string>& inputs, ReferenceSet& references,
+                                                       const EvaluateOptions& options) {
+  std::vector<EvaluatedRun> runs;
+  std::vector<std::string> files;  // consecutive estimate files, evaluated together
+  auto flush = [&]() {
+    if (files.empty()) return;
+    for (auto& r : evaluate_estimates(files, references, options)) runs.push_back(std::move(r));
+    files.clear();
+  };
+  auto folder_runs = [&](const std::string& folder) {
+    flush();
+    for (auto& r : evaluate_estimator_folder(folder, references, options).runs) runs.push_back(std::move(r));
+  };
+  for (const auto& input : inputs) {
+    if (!fs::is_directory(input)) {
+      for (auto& f : estimate_files_in(input)) files.push_back(std::move(f));  // a file, or the error
+      continue;
+    }
+    std::vector<fs::path> entries;
+    for (const auto& e : fs::directory_iterator(input)) entries.push_back(e.path());
+    std::sort(entries.begin(), entries.end());
+    // A folder with a score file is an estimator folder (its estimate files scored with it); its
+    // sub-folders, if any, follow.
+    const bool scored_here = fs::exists(scores_path(input));
+    if (scored_here) folder_runs(input);
+    bool any = scored_here;
+    for (const auto& p : entries) {
+      if (fs::is_directory(p)) {
+        const std::size_t before = runs.size() + files.size();
+        if (is_estimator_folder(p.string())) folder_runs(p.string());
+        any = any || runs.size() + files.size() > before || fs::exists(scores_path(p.string()));
+      } else if (p.extension() == ".h5" && !scored_here) {
+        files.push_back(p.string());
+        any = true;
+      }
+    }
+    if (!any) throw std::invalid_argument(input + ": no estimate files (*.h5)");
+  }
+  flush();
+  return runs;
+}
+
+std::string scores_text(const FolderScores& scores, ReferenceSet& references) {
+  std::string out = "# per-run errors of the estimate files of this folder (evaluate score; docs/evaluate.md)\n";
+  out += std::string("format\t") + kScoresFormat + "\nversion\t" + std::to_string(kScoresFormatVersion) + "\n";
+  for (const auto& f : scores.files)
+    out += "file\t" + f.name + "\t" + std::to_string(f.size) + "\t" + std::to_string(f.mtime_ns) + "\n";
+  for (EvaluatedRun r : scores.runs) {
+    out += "run\t" + fs::path(r.path).filename().string() + "\t" + r.id + "\t" + r.estimator + "\t" + r.smoother + "\t" +
+           references.get(r.id).fingerprint;
+    for (const MetricValues* g : value_groups(r))
+      for (double v : *g) append_number(v, &out);
+    out += "\n";
+  }
+  return out;
+}
+
+std::optional<FolderScores> read_scores(const std::string& path, const std::string& folder, ReferenceSet& references,
+                                        bool check_fingerprint) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot read the score file");
+  FolderScores s;
+  std::string line;
+  int n = 0;
+  bool format_seen = false, version_seen = false;
+  auto bad = [&](const std::string& why) {
+    return std::invalid_argument(path + ":" + std::to_string(n) + ": " + why +
+                                 " (a score file of evaluate score: delete it and re-run the sweep's job)");
+  };
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty() || line[0] == '#') continue;
+    const std::vector<std::string> f = split_tabs(line);
+    if (f[0] == "format") {
+      if (f.size() != 2 || f[1] != kScoresFormat) throw bad("expected 'format<TAB>" + std::string(kScoresFormat) + "'");
+      format_seen = true;
+    } else if (!format_seen) {
+      throw bad("expected the format line first");
+    } else if (f[0] == "version") {
+      if (f.size() != 2) throw bad("expected 'version<TAB><n>'");
+      version_seen = true;
+      if (f[1] != std::to_string(kScoresFormatVersion)) return std::nullopt;
+    } else if (!version_seen) {
+      throw bad("expected the version line second");
+    } else if (f[0] == "file") {
+      if (f.size() != 4) throw bad("expected 'file<TAB><name><TAB><size><TAB><mtime>'");
+      ScoredFile sf;
+      sf.name = f[1];
+      char* end = nullptr;
+      errno = 0;
+      sf.size = std::strtoumax(f[2].c_str(), &end, 10);
+      if (f[2].empty() || *end || errno) throw bad("size '" + f[2] + "' is not a byte count");
+      sf.mtime_ns = std::strtoll(f[3].c_str(), &end, 10);
+      if (f[3].empty() || *end || errno) throw bad("time '" + f[3] + "' is not an integer");
+      s.files.push_back(std::move(sf));
+    } else if (f[0] == "run") {
+      if (f.size() != kRunFields) throw bad(std::to_string(f.size()) + " fields, a run line has " + std::to_string(kRunFields));
+      const ReferenceSet::Run& ref = references.get(f[2]);
+      if (check_fingerprint && f[5] != ref.fingerprint)
+        throw bad("scored against a reference with fingerprint '" + f[5] + "', but " + ref.path + " has '" +
+                  ref.fingerprint + "', another dataset");
+      EvaluatedRun r;
+      r.path = (fs::path(folder) / f[1]).string();
+      r.id = f[2];
+      r.estimator = f[3];
+      r.smoother = f[4];
+      r.scenario = ref.scenario;
+      std::size_t k = 6;
+      for (MetricValues* g : value_groups(r))
+        for (double& v : *g) {
+          char* end = nullptr;
+          v = std::strtod(f[k].c_str(), &end);
+          if (f[k].empty() || *end) throw bad("'" + f[k] + "' is not a number");
+          ++k;
+        }
+      s.runs.push_back(std::move(r));
+    } else {
+      throw bad("unknown line kind '" + f[0] + "'");
+    }
+  }
+  if (!version_seen) throw bad("no format and version lines");
+  return s;
+}
+
+std::size_t scored_file_count(const std::string& folder) {
+  std::ifstream in(scores_path(folder));
+  std::size_t count = 0;
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("file\t", 0) == 0) ++count;
+  return count;
+}
+
+std::vector<EvaluatedRun> evaluate_estimator_folders(const std::string& dir, ReferenceSet& references, int jobs) {
+  EvaluateOptions eo;
+  eo.jobs = jobs;
+  return evaluate_estimates_or_scores({dir}, references, eo);
+}
+
+}  // namespace ridesense::pipeline

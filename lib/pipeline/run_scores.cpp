@@ -79,17 +79,18 @@ bool is_estimator_folder(const std::string& folder) {
 }
 
 FolderScores evaluate_estimator_folder(const std::string& folder, ReferenceSet& references, const EvaluateOptions& options) {
-  const std::vector<ScoredFile> present = estimate_files_of(folder);
-  std::optional<FolderScores> scored;
-  if (fs::exists(scores_path(folder))) {
-    scored = read_scores(scores_path(folder), folder, references, options.check_fingerprint);
+  const std::string path = scores_path(folder);
+  if (fs::exists(path)) {
+    const std::vector<ScoredFile> present = estimate_files_of(folder);
+    std::optional<FolderScores> scored = read_scores(path, folder, references, options.check_fingerprint);
+    if (scored && (present.empty() || scored->files == present)) return std::move(*scored);
     if (!scored && present.empty())
-      throw std::invalid_argument(scores_path(folder) + ": a score file of another version (this evaluate writes " +
+      throw std::invalid_argument(path + ": a score file of another version (this evaluate writes " +
                                   std::to_string(kScoresFormatVersion) + ") and no estimate files to score again; "
                                   "re-run the sweep's job");
-    if (scored && !present.empty() && scored->files != present) scored.reset();  // stale: the estimates count
+    // Stale (the estimates there are not those scored) or of another version: the estimates count.
   }
-  return scored ? std::move(*scored) : score_folder(folder, references, options);
+  return score_folder(folder, references, options);
 }
 
 std::vector<EvaluatedRun> evaluate_estimates_or_scores(const std::vector<std::string>& inputs, ReferenceSet& references,

@@ -44,6 +44,7 @@ ekf a/results/perturbation/p2 --states-only --zr-variance 1e-4
 ekf a/results/noise/imu-0.5 --states-only --imu-noise-scale 0.5
 ekf a/results/noise/imu-0.25 --states-only --imu-noise-scale 0.25
 ekf a/results/noise/deflection-0.5 --states-only --estimator imu+deflection --deflection-noise-scale 0.5
+ekf a/results/noise/deflection-0.25 --states-only --estimator imu+deflection --deflection-noise-scale 0.25
 ekf a/results/tuning/zr_variance-1e-4 --states-only --estimator imu --zr-variance 1e-4
 cp -a a b
 cp -a a c
@@ -65,7 +66,7 @@ grep -q "imu+rts" a/out/runs/table12_rmse_perturbed_symmetric.csv || fail "no sm
 
 # --- b: every sweep folder scored, the estimates removed ---------------------------------
 sweep_folders=(b/results/perturbation/p1 b/results/perturbation/p2 b/results/noise/imu-0.5 b/results/noise/imu-0.25
-               b/results/noise/deflection-0.5/imu+deflection b/results/tuning/zr_variance-1e-4)
+               b/results/noise/deflection-0.5/imu+deflection b/results/noise/deflection-0.25 b/results/tuning/zr_variance-1e-4)
 run_capture sc "$BIN/evaluate" score "${sweep_folders[@]}" --reference ref --remove-estimates --jobs 2
 expect_rc 0 "$RC" "evaluate score" sc
 expect_contains "$(cat sc/stdout)" "b/results/perturbation/p1/imu: 3 estimate files (6 runs) scored into b/results/perturbation/p1/imu/scores.tsv, the estimates removed" "score of p1 (filter and smoother)"
@@ -137,7 +138,8 @@ command -v parallel >/dev/null || { echo "SKIP (the sweep part): GNU parallel is
 sweep() {  # <results> [options]
   local results=$1
   shift
-  "$ROOT/scripts/sweep_noise.sh" --results "$results" --data ref --models models --bin "$BIN" --jobs 2 "$@" \
+  # (the sweep scripts run from the repository root: absolute paths)
+  "$ROOT/scripts/sweep_noise.sh" --results "$TMP/$results" --data "$TMP/ref" --models "$TMP/models" --bin "$BIN" --jobs 2 "$@" \
     > "$results.sweep.log" 2>&1 || fail "sweep_noise.sh $*: $(tail -3 "$results.sweep.log")"
 }
 mkdir -p s1 s2

@@ -288,6 +288,7 @@ TEST_F(ReportTest, ScoreFilesGiveTheSameReportAsTheEstimatesAndAreNotUsedWhenSta
   // A copy of the results whose sweep folders keep their score files only.
   const fs::path copy = *dir_ / "scored";
   fs::remove_all(copy);
+  fs::create_directories(copy);
   fs::copy(*dir_ / "results", copy / "results", fs::copy_options::recursive);
   ReferenceSet refs((*dir_ / "reference").string());
   std::size_t scored = 0;
@@ -360,7 +361,9 @@ TEST_F(ReportTest, ScoreFilesGiveTheSameReportAsTheEstimatesAndAreNotUsedWhenSta
   const fs::path orig = *dir_ / "results" / "perturbation" / "p1" / "imu";
   const auto estimates = evaluate_estimator_folders((*dir_ / "results" / "perturbation" / "p1").string(), refs, 1);
   for (const auto& e : fs::directory_iterator(orig)) fs::copy_file(e.path(), p1 / e.path().filename());
-  std::string wrong = text;  // every run's numbers changed: used, they would show
+  // scored again with the estimates there (their times are the copies'), then every run's numbers
+  // changed: used, they would show
+  std::string wrong = scores_text(score_folder(p1.string(), refs, {}), refs);
   for (std::size_t at = wrong.find("\t0."); at != std::string::npos; at = wrong.find("\t0.", at + 1)) wrong[at + 1] = '7';
   io::write_file_atomically(scores_path(p1.string()), wrong);
   auto runs = evaluate_estimator_folder(p1.string(), refs, {}).runs;

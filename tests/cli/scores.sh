@@ -12,17 +12,8 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh" "$@"
 BIN=$(dirname "$MBSIM")
 cd "$TMP"
-cat >scn.yaml <<'YAML'
-format: ridesense-scenarios
-version: 1
-defaults: {obstacle_time_s: 0.3, duration_s: 1.2}
-runs:
-  - {shape: bump, speed_mps: 10.0, height_m: 0.05, length_m: 1.00, side: both}
-  - {shape: pothole, speed_mps: 7.5, height_m: 0.05, length_m: 1.00, side: left}
-  - {shape: bump, speed_mps: 5.0, height_m: 0.05, length_m: 1.25, side: right}
-YAML
 run_capture gen "$MBSIM" generate --vehicle "$ROOT/configs/vehicle.yaml" --sensors "$ROOT/configs/sensors.yaml" \
-  --scenarios scn.yaml --out ref --jobs 2
+  --scenarios "$ROOT/scenarios/smoke.yaml" --out ref --jobs 2
 expect_rc 0 "$RC" "mbsim generate" gen
 run_capture fit "$BIN/fitmodel" fit --vehicle "$ROOT/configs/vehicle.yaml" --out models/reduced.yaml --samples ""
 expect_rc 0 "$RC" "fitmodel fit" fit

@@ -37,6 +37,8 @@ Stages:
                 12-13) and 20 more (pooled apart), re-fitted models
   noise         scripts/sweep_noise.sh: 0.5 and 0.25 of the sensor noise (Tables 14-16)
   tuning        scripts/sweep_tuning.sh: sigma^2(zr_dot) and dummy variances (Figs. 16-18)
+                (the sweeps run with --scores-only: each folder keeps its per-run score
+                files, not its estimate files; docs/sweeps.md)
   random-roads  mbsim generate of scenarios/random.yaml (ISO 8608 classes A-D, 4 speeds, 2 seeds,
                 20 s, end-stops on: configs/vehicle_endstops.yaml) -> data/random, both
                 estimators and the RTS smoother -> results/random/<estimator>/ (docs/roads.md)

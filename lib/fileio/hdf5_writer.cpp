@@ -10,14 +10,19 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <limits>
+#include <mutex>
 #include <set>
 #include <system_error>
+#include <thread>
 #include <utility>
 
+#include "fileio/hdf5_chunk_codec.h"
 #include "fileio/hdf5_detail.h"
 #include "fileio/hdf5_lock.h"
 #include "fileio/hdf5_temp_file.h"
@@ -35,6 +40,65 @@ void check_storable_string(const std::string& s, const std::string& file, const 
   if (s.find('\0') != std::string::npos) {
     fail(file, object, label + ": contains a '\\0' byte, which an HDF5 string cannot hold");
   }
+}
+
+// The rows of one chunk of a chunked table: about chunk_bytes each and split evenly (HDF5 stores
+// the last chunk whole even when it is mostly past the end: 5000 rows in 819-row chunks would
+// waste 15 % of the file). 0 for a table stored contiguous (or empty: a chunk may not exceed a
+// fixed dimension). rows * cols must not overflow (checked by the caller).
+std::size_t table_chunk_rows(std::size_t rows, std::size_t cols, const Hdf5WriteOptions& options) {
+  // Compared in values so that * sizeof(double) cannot overflow.
+  if (rows == 0 || rows * cols <= options.contiguous_max_bytes / sizeof(double)) return 0;
+  const std::size_t row_bytes = cols * sizeof(double);
+  const std::size_t target_rows = std::max<std::size_t>(1, options.chunk_bytes / row_bytes);
+  const std::size_t chunk_count = (rows + target_rows - 1) / target_rows;
+  return (rows + chunk_count - 1) / chunk_count;
+}
+
+// The chunks of a table of `chunk_rows`-row chunks as HDF5's filter pipeline `filters` would
+// store them (the last one padded with zeros, HDF5's fill value, past the end), encoded on up to
+// `threads` threads (0: one per hardware thread), at most one per chunk. Empty if a chunk's
+// deflate output would overflow HDF5's buffer: then HDF5 writes the table itself.
+std::vector<EncodedChunk> encode_table_chunks(const double* row_major, std::size_t rows,
+                                              std::size_t cols, std::size_t chunk_rows,
+                                              const ChunkFilters& filters, unsigned threads) {
+  const std::size_t count = (rows + chunk_rows - 1) / chunk_rows;
+  const std::size_t chunk_values = chunk_rows * cols;
+  std::vector<EncodedChunk> chunks(count);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> overflow{false};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto work = [&] {
+    std::vector<double> padded;  // the last chunk only
+    for (std::size_t c = next++; c < count && !overflow; c = next++) {
+      try {
+        const std::size_t first = c * chunk_rows;
+        const double* values = row_major + first * cols;
+        if (first + chunk_rows > rows) {
+          padded.assign(chunk_values, 0.0);
+          std::copy(values, values + (rows - first) * cols, padded.begin());
+          values = padded.data();
+        }
+        encode_chunk(reinterpret_cast<const unsigned char*>(values), chunk_values * sizeof(double),
+                     sizeof(double), filters, &chunks[c]);
+        if (chunks[c].deflate_overflow) overflow = true;
+      } catch (...) {
+        std::lock_guard<std::mutex> guard(error_mutex);
+        if (!error) error = std::current_exception();
+        overflow = true;  // stops the others
+      }
+    }
+  };
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t helpers = std::min<std::size_t>(threads, count) - 1;
+  std::vector<std::thread> pool;
+  for (std::size_t t = 0; t < helpers; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  if (overflow) chunks.clear();
+  return chunks;
 }
 
 }  // namespace
@@ -378,6 +442,25 @@ void Hdf5Writer::create_group(const std::string& path) {
 void Hdf5Writer::write_table(const std::string& path, std::size_t rows, std::size_t cols,
                              const double* row_major, const std::vector<std::string>& columns,
                              const std::vector<std::string>& units) {
+  // The chunks are encoded first, before the HDF5 lock is taken: deflate is most of the cost of
+  // writing, it runs on several threads, and other threads' HDF5 calls need not wait for it. A
+  // bad table (checked again below, under the lock, with the messages) is not encoded.
+  std::vector<EncodedChunk> encoded;
+  std::size_t chunk_rows = 0;
+  ChunkFilters filters;
+  if (state_ && !state_->finished && cols > 0 && rows <= std::numeric_limits<std::size_t>::max() / cols &&
+      row_major != nullptr) {
+    const State& s = *state_;
+    chunk_rows = table_chunk_rows(rows, cols, s.options);
+    filters.deflate_level = s.options.deflate_level > 0 && s.deflate_available ? s.options.deflate_level : 0;
+    filters.shuffle = filters.deflate_level > 0 && s.options.shuffle;
+    filters.fletcher32 = s.options.checksum;
+    // The bytes of the values are the file's (H5T_IEEE_F64LE) only on a little-endian IEEE host.
+    constexpr bool kFileByteOrder = std::numeric_limits<double>::is_iec559 &&
+                                    __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__ && sizeof(double) == 8;
+    if (kFileByteOrder && chunk_rows > 0 && s.options.direct_chunk_write)
+      encoded = encode_table_chunks(row_major, rows, cols, chunk_rows, filters, s.options.encode_threads);
+  }
   ApiLock lock;
   State& s = open_state("write_table");
   check_object_path(path, s.temp_path, /*allow_root=*/false);
@@ -410,36 +493,37 @@ void Hdf5Writer::write_table(const std::string& path, std::size_t rows, std::siz
   Handle dcpl = make_plist(H5P_DATASET_CREATE, where);
   // No modification times in object headers: the same content gives the same bytes.
   check(H5Pset_obj_track_times(dcpl.get(), 0), where, "cannot switch off time tracking");
-  // rows * cols fits (checked above); compared in values so that * sizeof(double) cannot overflow.
-  const bool contiguous = rows * cols <= s.options.contiguous_max_bytes / sizeof(double);
-  if (rows > 0 && !contiguous) {
-    // Chunks of whole rows (a chunk may not exceed a fixed dimension, hence rows > 0 only),
-    // about chunk_bytes each and split evenly: HDF5 stores the last chunk whole even when it is
-    // mostly past the end (5000 rows in 819-row chunks would waste 15 % of the file). Whole rows,
-    // not columns: with shuffle the row-interleaved signals compress 4 % of the raw size better
-    // than per-column chunks (docs/hdf5.md), and every reader reads all times of a table.
-    const std::size_t row_bytes = cols * sizeof(double);
-    const std::size_t target_rows = std::max<std::size_t>(1, s.options.chunk_bytes / row_bytes);
-    const std::size_t chunk_count = (rows + target_rows - 1) / target_rows;
-    const std::size_t chunk_rows = (rows + chunk_count - 1) / chunk_count;
+  if (chunk_rows > 0) {
+    // Chunks of whole rows, not columns: with shuffle the row-interleaved signals compress 4 % of
+    // the raw size better than per-column chunks (docs/hdf5.md), and every reader reads all
+    // times of a table.
     const hsize_t chunk[2] = {static_cast<hsize_t>(chunk_rows), static_cast<hsize_t>(cols)};
     check(H5Pset_chunk(dcpl.get(), 2, chunk), where, "cannot set the chunk shape");
-    if (s.options.deflate_level > 0 && s.deflate_available) {
-      if (s.options.shuffle) check(H5Pset_shuffle(dcpl.get()), where, "cannot set shuffle");
-      check(H5Pset_deflate(dcpl.get(), static_cast<unsigned>(s.options.deflate_level)), where,
+    if (filters.deflate_level > 0) {
+      if (filters.shuffle) check(H5Pset_shuffle(dcpl.get()), where, "cannot set shuffle");
+      check(H5Pset_deflate(dcpl.get(), static_cast<unsigned>(filters.deflate_level)), where,
             "cannot set deflate");
     }
     // Last in the pipeline: the checksum covers the stored (compressed) bytes.
-    if (s.options.checksum) check(H5Pset_fletcher32(dcpl.get()), where, "cannot set fletcher32");
+    if (filters.fletcher32) check(H5Pset_fletcher32(dcpl.get()), where, "cannot set fletcher32");
   }
   Handle lcpl = s.intermediate_groups_lcpl(where);
   Handle dataset = checked(H5Dcreate2(s.file.get(), path.c_str(), H5T_IEEE_F64LE, space.get(),
                                       lcpl.get(), dcpl.get(), H5P_DEFAULT),
                            H5Dclose, where, "cannot create the dataset");
-  if (rows * cols > 0) {
+  if (!encoded.empty()) {
+    // In chunk order, as H5Dwrite would allocate and index them: the same bytes in the file.
+    for (std::size_t c = 0; c < encoded.size(); ++c) {
+      const hsize_t offset[2] = {static_cast<hsize_t>(c * chunk_rows), 0};
+      check(H5Dwrite_chunk(dataset.get(), H5P_DEFAULT, /*filters=*/0, offset, encoded[c].bytes.size(),
+                           encoded[c].bytes.data()),
+            where, "cannot write the dataset");
+    }
+  } else if (rows * cols > 0) {
     check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, row_major),
           where, "cannot write the dataset");
   }
+  encoded.clear();
   dataset.reset();
   s.write_string_array_attribute(path, "columns", columns);
   s.write_string_array_attribute(path, "units", units);

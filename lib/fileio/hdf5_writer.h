@@ -35,6 +35,14 @@ struct Hdf5WriteOptions {
   /// A table of at most this many bytes of values [bytes] is stored contiguous, without filters
   /// or checksum: a chunked dataset costs about 2 KiB of index, more than deflate saves there.
   std::size_t contiguous_max_bytes = 8 * 1024;
+  /// Encode the chunks of a table here (shuffle, deflate, Fletcher-32: the bytes of HDF5's own
+  /// filters) and store them with H5Dwrite_chunk instead of H5Dwrite's filter pipeline: the same
+  /// file byte for byte, with the compression outside the HDF5 lock and on encode_threads
+  /// threads (docs/hdf5.md, "Direct chunk writes"). Off: HDF5 filters (the reference path).
+  bool direct_chunk_write = true;
+  /// Threads that encode the chunks of one table with direct_chunk_write, at most one per chunk;
+  /// 0 = one per hardware thread, 1 = the calling thread only.
+  unsigned encode_threads = 0;
   /// fsync the file (and its folder after the rename) in commit(), so that a committed file
   /// survives a power loss, not only a crash of the process. A batch of files written with it
   /// off is made durable at once by sync_committed_files() (docs/hdf5.md, "Durability").

@@ -49,13 +49,12 @@ void write_estimate_file(const std::string& path, const estimation::FilterOutput
                                 std::to_string(n) + " times");
   std::vector<std::string> var_units;
   for (const auto& u : units) var_units.push_back("(" + u + ")^2");
-  // The rows of `rows` (one StateVec per time) as an [n, 30] table at `table`.
+  // The rows of `rows` (one StateVec per time) as an [n, 30] table at `table`: a vector of
+  // fixed-size Eigen vectors is that table, row-major, already (no copy of the run).
+  static_assert(sizeof(reduced::StateVec) == reduced::kStateSize * sizeof(double), "StateVec is 30 packed doubles");
   auto write_states = [&](const std::string& table, const std::vector<reduced::StateVec>& rows,
                           const std::vector<std::string>& table_units) {
-    std::vector<double> flat(n * reduced::kStateSize);
-    for (std::size_t k = 0; k < n; ++k)
-      for (int j = 0; j < reduced::kStateSize; ++j) flat[k * reduced::kStateSize + j] = rows[k][j];
-    w.write_table(table, n, reduced::kStateSize, flat.data(), names, table_units);
+    w.write_table(table, n, reduced::kStateSize, n ? rows.front().data() : nullptr, names, table_units);
   };
   w.write_table("/estimate/time", n, 1, out.time.data(), {"t"}, {"s"});
   write_states("/estimate/state", out.state, units);

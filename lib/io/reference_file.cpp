@@ -302,7 +302,8 @@ ReferenceFile read_reference_file(const std::string& path, const ReferenceParts&
     f.scenario.road_fade_in = r.double_attribute("/", "road_fade_in_m");
   }
   const bool ride = parts.all_truth || parts.ride_truth, rates = parts.all_truth || parts.chassis_rates;
-  if (ride || rates) f.truth_time = r.read_table("/truth/time", 1, 0, {"t"});
+  const bool corner_rates = parts.all_truth || parts.corner_rates;
+  if (ride || rates || corner_rates) f.truth_time = r.read_table("/truth/time", 1, 0, {"t"});
   const std::size_t n = f.truth_time.rows;
   if (ride) f.z = r.read_table("/truth/z", 7, n, kRideColumns);
   if (rates) {
@@ -311,12 +312,10 @@ ReferenceFile read_reference_file(const std::string& path, const ReferenceParts&
     f.z_ddot = r.read_table("/truth/z_ddot", 7, n, with_suffix(kRideColumns, "_ddot"));
   }
   if (ride) f.strut_length = r.read_table("/truth/strut_length", 4, n, corner_columns("dl"));
-  if (parts.all_truth) {
-    f.strut_rate = r.read_table("/truth/strut_rate", 4, n, corner_columns("dl_dot"));
-    f.strut_force = r.read_table("/truth/strut_force", 4, n, corner_columns("Fs"));
-  }
+  if (corner_rates) f.strut_rate = r.read_table("/truth/strut_rate", 4, n, corner_columns("dl_dot"));
+  if (parts.all_truth) f.strut_force = r.read_table("/truth/strut_force", 4, n, corner_columns("Fs"));
   if (ride || rates) f.contact_height = r.read_table("/truth/contact_height", 4, n, corner_columns("zr"));
-  if (parts.all_truth) f.contact_rate = r.read_table("/truth/contact_rate", 4, n, corner_columns("zr_dot"));
+  if (corner_rates) f.contact_rate = r.read_table("/truth/contact_rate", 4, n, corner_columns("zr_dot"));
   if (ride) f.loaded_radius = r.read_table("/truth/loaded_radius", 4, n, corner_columns("rl"));
   if (parts.all_truth) {
     f.tyre_force = r.read_table("/truth/tyre_force", 4, n, corner_columns("Fz"));

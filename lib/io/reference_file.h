@@ -90,6 +90,7 @@ struct ReferenceParts {
   bool all_truth = true;    ///< every /truth table; else only the ride tables below
   bool ride_truth = true;   ///< /truth/{time, z, strut_length, contact_height, loaded_radius}
   bool chassis_rates = true;  ///< /truth/{z_dot, z_ddot} (with all_truth, always)
+  bool corner_rates = false;  ///< /truth/{strut_rate, contact_rate} (with all_truth, always)
   bool sensors = true;      ///< /sensors/* and the /solver attributes
 };
 

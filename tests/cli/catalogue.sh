@@ -1040,7 +1040,7 @@ E id=W33 what="full disk: ekf-run (64 KiB limit)" rc=1 limit=64 out=out/W33 file
   -- "${EK[@]}" --out out/W33
 E id=W34 what="full disk: observability (1 KiB limit)" rc=1 limit=1 out=out/W34 file=out/W34/ranks.md place="flush failed" value="File too large" \
   -- "${OB[@]}" --out out/W34
-E id=W35 what="full disk: fitmodel openloop (1 KiB limit)" rc=1 limit=1 out=out/W35 file=out/W35/$ID place="cannot flush" value="File too large" \
+E id=W35 what="full disk: fitmodel openloop (1 KiB limit)" rc=1 limit=1 out=out/W35 file=out/W35/$ID place="cannot write the dataset" value="File too large" \
   -- "${OL[@]}" --out out/W35
 E id=W36 what="full disk: evaluate report (1 KiB limit)" rc=1 limit=1 out=out/W36 file=out/W36/tables place="flush failed" value="File too large" \
   -- "${EVR[@]}" --results res --out out/W36

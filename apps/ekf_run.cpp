@@ -1,6 +1,9 @@
 // ekf-run: the 30-state EKF (paper section 4) in one or both sensor configurations over a
 // reference file or folder; estimate files and the RMSE tables beside the paper's Tables 10-11.
 #include <unistd.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include <algorithm>
 #include <chrono>
@@ -23,6 +26,15 @@
 
 int main(int argc, char** argv) {
   using namespace ridesense;
+#ifdef __GLIBC__
+  // The large buffers of a run (tables of 0.1-20 MB: the reference, the truth, the filter's and
+  // smoother's output, the encoded chunks) are freed and allocated again estimator after
+  // estimator: kept in the heap instead of mmap'ed afresh, their pages are not faulted in and
+  // zeroed by the kernel each time (a 20 s run with the smoother: sys time 0.26 -> 0.14 s, peak
+  // RSS +0.5 MB; docs/performance.md, "ekf-run as a whole process").
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+#endif
   CLI::App app{
       "ekf-run: the extended Kalman filter of ISA Transactions 172 (2026) 83-104, section 4: "
       "30 states (eq. 53), 1 ms forward-Euler time update on the reduced model, measurement update "

@@ -28,18 +28,6 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// What the estimators read of a reference file: the configs (gravity, the sensor rate), the
-// truth of the 30 states of eq. 53 and the sensors; not the forces, wheel, energy and other
-// truth tables (more than half of the truth's bytes, decompressed for nothing).
-io::ReferenceParts estimator_parts() {
-  io::ReferenceParts parts;
-  parts.all_truth = false;
-  parts.ride_truth = true;     // z, strut_length, contact_height (and loaded_radius)
-  parts.chassis_rates = true;  // z_dot (and z_ddot)
-  parts.corner_rates = true;   // strut_rate, contact_rate
-  return parts;
-}
-
 bool same_provenance(const EstimateProvenance& a, const EstimateProvenance& b) {
   return a.scenario_id == b.scenario_id && a.estimator == b.estimator &&
          a.reference_fingerprint == b.reference_fingerprint && !a.reference_fingerprint.empty() &&
@@ -80,6 +68,15 @@ double EkfRunSummary::smoother_time_ratio() const {
       smoother += r.smoother_wall_time;
     }
   return filter > 0 ? smoother / filter : 0.0;
+}
+
+io::ReferenceParts estimator_reference_parts() {
+  io::ReferenceParts parts;
+  parts.all_truth = false;
+  parts.ride_truth = true;     // z, strut_length, contact_height (and loaded_radius)
+  parts.chassis_rates = true;  // z_dot (and z_ddot)
+  parts.corner_rates = true;   // strut_rate, contact_rate
+  return parts;
 }
 
 std::vector<std::string> expand_inputs(const std::vector<std::string>& paths) {
@@ -127,10 +124,10 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
   // by the worker. Each run records the fingerprint of the file it read.
   std::optional<io::ReferenceFile> single_input;
   if (options.inputs.size() == 1) {
-    single_input = io::read_reference_file(options.inputs.front(), estimator_parts());
+    single_input = io::read_reference_file(options.inputs.front(), estimator_reference_parts());
   } else {
     for (const std::string& path : options.inputs)
-      if (!io::existing_reference_fingerprint(path)) (void)io::read_reference_file(path, estimator_parts());
+      if (!io::existing_reference_fingerprint(path)) (void)io::read_reference_file(path, estimator_reference_parts());
   }
   if (options.write_files)
     for (const auto* e : estimators)
@@ -155,7 +152,7 @@ EkfRunSummary run_estimators(const reduced::ReducedModel& model,
     for (std::size_t f = next++; f < options.inputs.size() && !stop; f = next++) {
       const std::string& path = options.inputs[f];
       try {
-        io::ReferenceFile ref = single_input ? std::move(*single_input) : io::read_reference_file(path, estimator_parts());
+        io::ReferenceFile ref = single_input ? std::move(*single_input) : io::read_reference_file(path, estimator_reference_parts());
         const estimation::TruthRun truth = truth_states(ref);
         // The truth tables are in `truth` now; the estimators read the sensors only.
         for (io::Table* t : {&ref.z, &ref.z_dot, &ref.z_ddot, &ref.strut_length, &ref.strut_rate,

@@ -65,6 +65,12 @@ struct EkfRunSummary {
 /// Reference files given as files or folders (folders: every *.h5, sorted).
 std::vector<std::string> expand_inputs(const std::vector<std::string>& paths);
 
+/// What run_estimators reads of a reference file: the root attributes, the configs (gravity, the
+/// sensor rate), the truth tables of the 30 states of eq. 53 (/truth/{time, z, z_dot,
+/// strut_length, strut_rate, contact_height, contact_rate}, and z_ddot, loaded_radius that come
+/// with them) and the sensors; not the forces, wheel, planar and energy tables.
+io::ReferenceParts estimator_reference_parts();
+
 /// The gravity of each run is read from the vehicle config stored in its reference file. The
 /// overrides of options are applied to `tuning` first. Before any filtering, every input is
 /// checked to be a complete reference file (io::Hdf5Error naming the file and the reason) and,

@@ -233,6 +233,27 @@ TEST_F(EstimationTest, EkfRunWithTheSmootherWritesSmoothedStatesAndEvaluateShows
     ADD_FAILURE() << problem;
 }
 
+TEST_F(EstimationTest, TheEstimatorsPartOfAReferenceGivesTheSameTruthAndMeasurements) {
+  // ekf-run reads only estimator_reference_parts(): the truth run, the measurements and the
+  // settings made from it must be those of the whole file.
+  const io::ReferenceFile& whole = refs_[1];
+  const io::ReferenceFile part = io::read_reference_file(whole.path, estimator_reference_parts());
+  EXPECT_EQ(part.tyre_force.rows, 0u);  // not read
+  EXPECT_EQ(part.energy.rows, 0u);
+  EXPECT_EQ(part.gravity, whole.gravity);
+  EXPECT_EQ(part.sensors.sample_rate, whole.sensors.sample_rate);
+  EXPECT_EQ(part.input_fingerprint, whole.input_fingerprint);
+  const estimation::TruthRun a = truth_states(whole), b = truth_states(part);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << "truth state at sample " << k;
+  for (const int estimator : {1, 2}) {
+    const estimation::MeasurementSet set = estimation::estimator_measurements(estimator);
+    const auto ya = measurement_vectors(set, whole, *model_), yb = measurement_vectors(set, part, *model_);
+    ASSERT_EQ(ya.size(), yb.size());
+    for (std::size_t k = 0; k < ya.size(); ++k) ASSERT_EQ(ya[k], yb[k]) << "estimator " << estimator << ", y " << k;
+  }
+}
+
 TEST_F(EstimationTest, EstimateFileRoundTrip) {
   const auto settings = ekf_settings(*model_, *tuning_, tuning_->estimators[0], 9.81);
   const auto out = estimation::run_filter(*model_, settings, measurement_vectors(settings.measurements, refs_[0], *model_),

@@ -5,7 +5,8 @@
 //   hdf5_writer.h     Hdf5Writer (temporary file, status last, rename) and its options
 //   hdf5_reader.h     Hdf5Reader (checked reading, size guards)
 // and, internal to lib/fileio: hdf5_detail.h (HDF5 error stack to one line, RAII ids, object
-// paths) and hdf5_temp_file.h (temporary names, their registry and stale-file cleanup).
+// paths), hdf5_temp_file.h (temporary names, their registry and stale-file cleanup) and
+// hdf5_chunk_codec.h (HDF5's chunk filters, byte for byte, for direct chunk writes).
 //
 // Guarantees (details and reasons in docs/hdf5.md):
 // - A final path is never opened for writing. Hdf5Writer writes a temporary file beside it,

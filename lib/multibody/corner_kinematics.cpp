@@ -147,6 +147,20 @@ void corner_constraint_jacobians(const CornerGeometry& g, const CornerVec& x, co
   jx(17, I::kDl) = -x[I::kDl] / ld;
 }
 
+CornerVec driving_product(const DrivingJac& jp, const DrivingVec& v) {
+  // Non-zero column ranges of each row (corner_constraint_jacobians): [first, first + count).
+  static constexpr int kFirst[kCornerCoords] = {D::kF1, D::kF2, D::kF1, D::kF1, D::kF1, D::kF3,
+                                                D::kF4, 0, 0, 0, 0, 0, 0, 0, 0, D::kWz, D::kT, D::kU};
+  static constexpr int kCount[kCornerCoords] = {3, 3, 6, 6, 6, 3, 3, 0, 0, 0, 0, 0, 0, 0, 0, 1, 3, 3};
+  CornerVec out;
+  for (int r = 0; r < kCornerCoords; ++r) {
+    double s = 0.0;
+    for (int c = kFirst[r]; c < kFirst[r] + kCount[r]; ++c) s += jp(r, c) * v[c];
+    out[r] = s;
+  }
+  return out;
+}
+
 CornerVec corner_acceleration_bias(const CornerGeometry& g, const CornerVec& /*x*/,
                                    const DrivingVec& /*p*/, const CornerVec& xd,
                                    const DrivingVec& pd) {

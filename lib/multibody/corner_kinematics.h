@@ -82,6 +82,13 @@ CornerVec corner_constraints(const CornerGeometry& g, const CornerVec& x, const 
 void corner_constraint_jacobians(const CornerGeometry& g, const CornerVec& x, const DrivingVec& p,
                                  CornerJac* phi_x, DrivingJac* phi_p);
 
+/// Phi_p v for a Phi_p of corner_constraint_jacobians (18 x 19) and a driving-space vector v
+/// (e.g. p_dot [m/s] or the driving accelerations [m/s^2]). Only the entries Phi_p can hold are
+/// read: rows 0-6, 16 and 17 on their chassis points, row 15 on W_z, rows 7-14 zero. Each row is
+/// summed in ascending column order from zero, as Eigen's dense product sums it, so the result
+/// has the same bits as `phi_p * v` (the terms left out are exact zeros).
+CornerVec driving_product(const DrivingJac& phi_p, const DrivingVec& v);
+
 /// Acceleration bias: the second time derivative of Phi along (x_dot, p_dot) with zero second
 /// derivatives, gamma = d2/dt2 Phi |_{x_ddot = 0, p_ddot = 0} [m/s^2]. The acceleration problem
 /// is then Phi_x x_ddot = -(Phi_p p_ddot + gamma).

@@ -271,9 +271,15 @@ EvaluationStatus evaluate(const VehicleModel& model, VehicleData& data, const Ge
       cs.r.setZero();
       cs.r.leftCols<6>() = r7.leftCols<6>();
       cs.r.col(Coord::wheel_z(i)) = r7.col(6);
-      cs.x_dot = cs.r * z_dot;
+      // x_dot = R z_dot over R's non-zero columns (the chassis six, then z_i): summed in the
+      // order of the dense product, so the same bits.
+      for (int row = 0; row < kCornerCoords; ++row) {
+        double s = 0.0;
+        for (int c = 0; c < 6; ++c) s += r7(row, c) * z_dot[c];
+        cs.x_dot[row] = s + r7(row, 6) * z_dot[Coord::wheel_z(i)];
+      }
     } else {
-      cs.x_dot = -lu.solve(data.phi_p.lazyProduct(p_dot));
+      cs.x_dot = -lu.solve(data.phi_p.lazyProduct(p_dot));  // (coefficient-wise: keeps its sum order)
     }
     cs.strut_rate = cs.x_dot[I::kDl];
     cs.strut_force = -axle.spring_stiffness * (cs.strut_length - axle.spring_natural_length) -
@@ -290,7 +296,7 @@ EvaluationStatus evaluate(const VehicleModel& model, VehicleData& data, const Ge
 
     // Acceleration problem with z_ddot = 0.
     const CornerVec gamma = corner_acceleration_bias(g, x, p, cs.x_dot, p_dot);
-    cs.x_ddot_bias = -lu.solve(data.phi_p * p_ddot_bias + gamma);
+    cs.x_ddot_bias = -lu.solve(driving_product(data.phi_p, p_ddot_bias) + gamma);
   }
   if (level == EvaluationLevel::kSample) {
     sample_bodies(model, data, z, z_dot, rot, omega, deflections);

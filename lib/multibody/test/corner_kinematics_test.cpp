@@ -1,5 +1,7 @@
 #include "multibody/corner_kinematics.h"
 
+#include <cstring>
+
 #include <gtest/gtest.h>
 
 #include "math/test/jacobian_expect.h"
@@ -21,6 +23,15 @@ class CornerKinematics : public ::testing::TestWithParam<int> {
     GenVec z = GenVec::Zero();
     z[Coord::wheel_z(GetParam())] = geometry().design_wheel_height;
     return z;
+  }
+  /// An off-design, off-manifold point (x, p) and the Jacobians there (every structural entry
+  /// of Phi_x and Phi_p non-zero).
+  void off_design_jacobians(CornerVec* x, DrivingVec* p, CornerJac* phi_x, DrivingJac* phi_p) const {
+    *x = geometry().design_coordinates;
+    *p = design_driving();
+    for (int k = 0; k < kCornerCoords; ++k) (*x)[k] += 0.003 * std::sin(1.0 + k);
+    for (int k = 0; k < kCornerDriving; ++k) (*p)[k] += 0.002 * std::cos(2.0 + k);
+    corner_constraint_jacobians(geometry(), *x, *p, phi_x, phi_p);
   }
   VehicleModel model_;
 };
@@ -44,13 +55,11 @@ TEST_P(CornerKinematics, OneDegreeOfFreedomPerCorner) {
 
 TEST_P(CornerKinematics, JacobiansEqualCentralDifferences) {
   // An off-design, off-manifold point: the Jacobians are exact everywhere.
-  CornerVec x = geometry().design_coordinates;
-  DrivingVec p = design_driving();
-  for (int k = 0; k < kCornerCoords; ++k) x[k] += 0.003 * std::sin(1.0 + k);
-  for (int k = 0; k < kCornerDriving; ++k) p[k] += 0.002 * std::cos(2.0 + k);
+  CornerVec x;
+  DrivingVec p;
   CornerJac phi_x;
   DrivingJac phi_p;
-  corner_constraint_jacobians(geometry(), x, p, &phi_x, &phi_p);
+  off_design_jacobians(&x, &p, &phi_x, &phi_p);
   const math::JacobianCheckResult wrt_x = math::check_jacobian(
       [&](const Eigen::VectorXd& xv) -> Eigen::VectorXd { return corner_constraints(geometry(), xv, p); }, x,
       phi_x, {1.0, kFdRelTol});
@@ -93,6 +102,30 @@ TEST_P(CornerKinematics, PositionProblemConvergesFromAPerturbedStart) {
   EXPECT_LE(solve.iterations, 8);
   EXPECT_LT(corner_constraints(geometry(), x, p).cwiseAbs().maxCoeff(), kResidualTol);
   EXPECT_LT(x[CornerIndex::kDl], geometry().design_strut_length);  // bump travel shortens the strut
+}
+
+// driving_product reads only the entries Phi_p can hold; at an off-design point (every such
+// entry non-zero) it gives the bits of the dense product, and every entry it leaves out is zero.
+TEST_P(CornerKinematics, DrivingProductIsTheDenseProductBitForBit) {
+  CornerVec x;
+  DrivingVec p;
+  CornerJac phi_x;
+  DrivingJac phi_p;
+  off_design_jacobians(&x, &p, &phi_x, &phi_p);
+  DrivingVec v;
+  for (int k = 0; k < kCornerDriving; ++k) v[k] = std::sin(0.9 * k + 0.4) * (1.0 + k);
+  const CornerVec dense = phi_p * v;
+  const CornerVec sparse = driving_product(phi_p, v);
+  for (int r = 0; r < kCornerCoords; ++r) {
+    EXPECT_EQ(std::memcmp(&dense[r], &sparse[r], sizeof(double)), 0) << "row " << r;
+    DrivingVec unit = DrivingVec::Zero();
+    for (int c = 0; c < kCornerDriving; ++c) {
+      unit.setZero();
+      unit[c] = 1.0;
+      // A column left out of a row must be zero in Phi_p: driving_product(e_c) = Phi_p e_c.
+      EXPECT_EQ(driving_product(phi_p, unit)[r], phi_p(r, c)) << "row " << r << " column " << c;
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllCorners, CornerKinematics, ::testing::Values(0, 1, 2, 3),

@@ -240,7 +240,13 @@ int main(int argc, char** argv) {
                   runs.size(), failed, wall, filter_wall > 0 ? filtered / filter_wall : 0.0);
       std::fflush(stdout);
       for (const pipeline::LogRun& r : runs)
-        if (!r.ok) std::cerr << "ekf-run: FAILED " << r.estimator << " " << r.log << ": " << r.error << "\n";
+        if (!r.ok) {
+          std::cerr << "ekf-run: FAILED " << r.estimator << " " << r.log << ": " << r.error << "\n";
+        } else if (r.counts.restarts > 0) {  // estimated, with divergence recoveries
+          std::printf("RESTARTED %s %s: %ld restart%s of the filter, the first at t = %.4f s (%s)\n", r.estimator.c_str(),
+                      r.log.c_str(), r.counts.restarts, r.counts.restarts == 1 ? "" : "s", r.counts.first_restart_time,
+                      r.counts.first_restart_error.c_str());
+        }
       return failed == 0 ? 0 : apps::kExitRunFailed;
     }
     const pipeline::EkfRunSummary summary =

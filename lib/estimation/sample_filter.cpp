@@ -27,15 +27,32 @@ void SampleFilter::report(long n) {
   if (on_grid_) on_grid_(n, ekf_);
 }
 
+bool SampleFilter::recover(const std::string& error) {
+  const double t = ekf_.time();
+  if (!ekf_.settings().variant.restart_on_failure || counts_.restarts >= kMaxFilterRestarts ||
+      (counts_.restarts > 0 && t - last_restart_time_ < 0.1)) {
+    failed_ = true;
+    error_ = error;
+    if (counts_.restarts > 0)
+      error_ += " (after " + std::to_string(counts_.restarts) + (counts_.restarts == 1 ? " restart" : " restarts") +
+                " of the filter)";
+    return false;
+  }
+  if (counts_.restarts == 0) {
+    counts_.first_restart_time = t;
+    counts_.first_restart_error = error;
+  }
+  ++counts_.restarts;
+  last_restart_time_ = t;
+  ekf_.restart();
+  return true;
+}
+
 bool SampleFilter::step_to_grid(long target) {
   while (n_ < target) {
     const double next = t0_ + static_cast<double>(n_ + 1) * dt_;
     const bool ok = off_grid_ ? ekf_.predict(next - time_) : ekf_.predict();
-    if (!ok) {
-      failed_ = true;
-      error_ = ekf_.error();
-      return false;
-    }
+    if (!ok && !recover(ekf_.error())) return false;
     ++n_;
     off_grid_ = false;
     time_ = next;
@@ -78,11 +95,7 @@ SampleOutcome SampleFilter::push(const SensorSample& sample) {
       report(n_);
     }
     // A shortened step from the grid point (or the previous off-grid sample) onto the sample.
-    if (!ekf_.predict(t - time_)) {
-      failed_ = true;
-      error_ = ekf_.error();
-      return SampleOutcome::kFailed;
-    }
+    if (!ekf_.predict(t - time_) && !recover(ekf_.error())) return SampleOutcome::kFailed;
     time_ = t;
     off_grid_ = true;
   }
@@ -123,12 +136,12 @@ SampleOutcome SampleFilter::push(const SensorSample& sample) {
   } else {
     last_ = ekf_.update(y);
     if (!last_.ok) {
-      failed_ = true;
-      error_ = last_.error;
-      return SampleOutcome::kFailed;
+      if (!recover(last_.error)) return SampleOutcome::kFailed;
+      outcome = SampleOutcome::kRestarted;  // no update made with this sample
+    } else {
+      ++counts_.updates;
+      counts_.masked_rows += sensor_rows - usable;
     }
-    ++counts_.updates;
-    counts_.masked_rows += sensor_rows - usable;
   }
   if (!off_grid_) report(n_);
   return outcome;

@@ -23,6 +23,7 @@
 #include <string>
 
 #include "estimation/ekf.h"
+#include "estimation/filter_run.h"
 
 namespace ridesense::estimation {
 
@@ -49,6 +50,12 @@ struct SampleCounts {
   long masked_rows = 0;    ///< sensor rows not used in updates that were made (NaN or clipped)
   long clipped = 0;        ///< sensor values at their range (in the rows the set uses)
   long refused = 0;        ///< samples refused (time not after the previous one, or not finite)
+  /// Restarts of the filter (FilterVariant::restart_on_failure, as run_filter: from the initial
+  /// state and covariance, at most kMaxFilterRestarts, none within 0.1 s of the previous one), the
+  /// first one's filter time [s] and the failure it recovered from.
+  long restarts = 0;
+  double first_restart_time = 0.0;
+  std::string first_restart_error;
 };
 
 /// Outcome of SampleFilter::push.
@@ -57,6 +64,9 @@ enum class SampleOutcome {
   kGap,       ///< time updates to the sample, no usable sensor row
   kRefused,   ///< not used: its time is not finite or not after the previous sample's (error())
   kFailed,    ///< the filter stopped (error()): not finite, or P not positive definite
+  /// Its measurement update failed and the filter restarted (SampleCounts::restarts): no update
+  /// with this sample, the filter goes on from its initial state.
+  kRestarted,
 };
 
 class SampleFilter {
@@ -90,6 +100,9 @@ class SampleFilter {
 
  private:
   bool step_to_grid(long target);  ///< time updates until grid point `target` is reached
+  /// After a failure (`error`): restarts the filter and returns true (the variant restarts, and
+  /// the limits allow it), else sets failed_ and error_ and returns false.
+  bool recover(const std::string& error);
   void report(long n);
 
   const reduced::ReducedModel& model_;
@@ -104,6 +117,7 @@ class SampleFilter {
   double time_;
   double last_sample_time_ = -std::numeric_limits<double>::infinity();
   bool failed_ = false;
+  double last_restart_time_ = 0.0;
   SampleCounts counts_;
   UpdateResult last_;
   std::string error_;

@@ -133,6 +133,11 @@ estimation::SampleCounts LogEstimator::counts() const {
     c.masked_rows += f.masked_rows;
     c.clipped += f.clipped;
     c.refused += f.refused;
+    if (c.restarts == 0 && f.restarts > 0) {
+      c.first_restart_time = f.first_restart_time;
+      c.first_restart_error = f.first_restart_error;
+    }
+    c.restarts += f.restarts;
   }
   return c;
 }
@@ -293,6 +298,10 @@ std::vector<LogRun> run_logs(const reduced::ReducedModel& model, const estimatio
         run.calibration = estimator.calibration();
         run.imu = estimator.imu();
         run.duration = log.time.back() - log.time.front();
+        if (run.counts.restarts > 0) {  // the file says how many and the first (as run_filter's)
+          out.restart_time.assign(static_cast<std::size_t>(run.counts.restarts), run.counts.first_restart_time);
+          out.restart_error.assign(static_cast<std::size_t>(run.counts.restarts), run.counts.first_restart_error);
+        }
         if (!ok) {
           run.error = estimator.error();
         } else if (options.write_files) {
@@ -404,7 +413,11 @@ long stream_estimates(const reduced::ReducedModel& model, const estimation::Tuni
     last_time = row.time;
     any = true;
     try {
+      const long restarts_before = estimator->counts().restarts;
       const SampleOutcome o = estimator->push(row);
+      if (estimator->counts().restarts > restarts_before)  // FilterVariant::restart_on_failure
+        problem("stdin:" + std::to_string(parser.line_number()) + ": the filter restarted from its initial state (" +
+                (restarts_before == 0 ? estimator->counts().first_restart_error : std::string("a failed update")) + ")");
       if (o == SampleOutcome::kRefused) {
         problem("stdin:" + std::to_string(parser.line_number()) + ": " + estimator->error());
       } else if (o == SampleOutcome::kFailed) {

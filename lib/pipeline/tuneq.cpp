@@ -65,7 +65,9 @@ MeanErrors mean_errors(const reduced::ReducedModel& model, const estimation::Tun
     const auto ys = measurement_vectors(settings.measurements, runs[k], model);
     const auto out = estimation::run_filter(model, settings, ys,
                                             static_cast<long>(runs[k].truth_time.rows) - 1);
-    if (!out.ok) return;
+    // A run the filter only got through by restarting (the ridesense variant's divergence
+    // recovery) is a failed run for the search, as before the recovery existed.
+    if (!out.ok || !out.restart_time.empty()) return;
     errors[k] = run_errors(out, truth_states(runs[k]));
     ok[k] = 1;
   });

@@ -269,5 +269,31 @@ TEST_F(SampleFilterTest, ADuplicateOrEarlierTimeIsRefusedAndTheFilterGoesOn) {
   EXPECT_EQ(f.counts().updates, 3);
 }
 
+TEST_F(SampleFilterTest, AFailureRestartsTheRidesenseFilterAndTheLogGoesOn) {
+  // A reading of 1e200 m/s^2 (finite, within an unlimited range) throws the state so far that the
+  // filter fails at that sample or the next: the ridesense variant restarts from the initial state
+  // (SampleCounts::restarts) and takes every later sample, the paper's stops there.
+  std::vector<SensorSample> in = samples(250.0, 0.6);
+  in[50].accelerometer[2] = 1e200;
+  SampleFilter f(*model_, settings(), 0.0);
+  for (const SensorSample& x : in) EXPECT_NE(f.push(x), SampleOutcome::kFailed) << f.error();
+  EXPECT_EQ(f.counts().restarts, 1);
+  EXPECT_GE(f.counts().first_restart_time, in[50].time - 1e-9);
+  EXPECT_LE(f.counts().first_restart_time, in[51].time + 1e-9);
+  EXPECT_FALSE(f.counts().first_restart_error.empty());
+  EXPECT_GE(f.counts().updates, static_cast<long>(in.size()) - 2);
+  EXPECT_TRUE(f.finish(in.back().time));
+  EXPECT_TRUE(f.ekf().state().allFinite());
+
+  EkfSettings paper = settings();
+  paper.variant.restart_on_failure = false;
+  SampleFilter g(*model_, paper, 0.0);
+  std::size_t failed_at = in.size();
+  for (std::size_t k = 0; k < in.size() && failed_at == in.size(); ++k)
+    if (g.push(in[k]) == SampleOutcome::kFailed) failed_at = k;
+  EXPECT_TRUE(failed_at == 50 || failed_at == 51) << failed_at;
+  EXPECT_EQ(g.counts().restarts, 0);
+}
+
 }  // namespace
 }  // namespace ridesense::estimation

@@ -12,6 +12,13 @@ target_link_libraries(observability PRIVATE ridesense::pipeline CLI11::CLI11)
 add_executable(evaluate evaluate.cpp)
 target_link_libraries(evaluate PRIVATE ridesense::pipeline CLI11::CLI11)
 
+# The six tools, one name for them: scripts/reproduce.sh builds `ridesense_tools` (what its stages
+# run; tests and benchmarks are scripts/test.sh's).
+set(RIDESENSE_TOOLS mbsim fitmodel tuneq ekf-run observability evaluate)
+set(RIDESENSE_TOOLS ${RIDESENSE_TOOLS} PARENT_SCOPE)
+add_custom_target(ridesense_tools)
+add_dependencies(ridesense_tools ${RIDESENSE_TOOLS})
+
 # run_main() and the other shared command-line handling (cli_common.h).
 ridesense_add_test(run_main_test test/run_main_test.cpp LIBS ridesense::pipeline CLI11::CLI11)
 if(RIDESENSE_BUILD_TESTS)

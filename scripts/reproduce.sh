@@ -93,9 +93,10 @@ stage() {
 
 stage deps ./scripts/install_deps.sh
 stage configure cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
-# Only what the stages run: the six tools (tests and benchmarks are scripts/test.sh's; the same
-# build/ folder serves both, so test.sh then builds only the rest).
-stage build cmake --build build --parallel "${jobs}" --target mbsim fitmodel tuneq ekf-run observability evaluate
+# Only what the stages run: the six tools, target ridesense_tools of apps/CMakeLists.txt (tests and
+# benchmarks are scripts/test.sh's; the same build/ folder serves both, so test.sh then builds
+# only the rest).
+stage build cmake --build build --parallel "${jobs}" --target ridesense_tools
 stage static "${mbsim}" static --vehicle configs/vehicle.yaml
 stage generate "${mbsim}" generate --vehicle configs/vehicle.yaml --sensors configs/sensors.yaml \
   --scenarios scenarios/paper.yaml --out data/reference --jobs "${jobs}" "${force[@]}"

@@ -26,8 +26,7 @@ if(RIDESENSE_PCH)
   target_precompile_headers(ridesense_pch_lib PRIVATE ${ridesense_pch_common_headers}
     <yaml-cpp/yaml.h>)
 
-  add_executable(ridesense_pch_exe ${CMAKE_CURRENT_LIST_DIR}/pch_stub.cpp)
-  target_compile_definitions(ridesense_pch_exe PRIVATE RIDESENSE_PCH_STUB_MAIN)
+  add_executable(ridesense_pch_exe ${CMAKE_CURRENT_LIST_DIR}/pch_stub_main.cpp)
   target_link_libraries(ridesense_pch_exe PRIVATE Eigen3::Eigen CLI11::CLI11)
   target_precompile_headers(ridesense_pch_exe PRIVATE ${ridesense_pch_common_headers}
     <charconv> <exception> <iostream> <CLI/CLI.hpp>)

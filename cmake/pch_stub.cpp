@@ -1,5 +1,2 @@
-// The stand-in source of the targets that make the precompiled headers (cmake/pch.cmake):
-// compiled with the precompiled header forced in first, it only has to exist.
-#ifdef RIDESENSE_PCH_STUB_MAIN
-int main() { return 0; }
-#endif
+// The stand-in source of ridesense_pch_lib (cmake/build_time.cmake), the target that makes the
+// libraries' precompiled header: compiled with that header forced in first, it only has to exist.

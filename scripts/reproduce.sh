@@ -17,8 +17,9 @@ paper (6, 8-16), ours beside theirs.
 
 Stages:
   deps          scripts/install_deps.sh (apt-get, only what is missing)
-  build         Release build in build/ of the six tools only (mbsim, fitmodel, tuneq, ekf-run,
-                observability, evaluate); the tests and benchmarks are scripts/test.sh's
+  build         Release build in build/ of the six tools only (target ridesense_tools: mbsim,
+                fitmodel, tuneq, ekf-run, observability, evaluate); the tests and benchmarks
+                are scripts/test.sh's
   static        mbsim static: the static equilibrium of the paper's vehicle
   generate      mbsim generate: the 72-run reference dataset of Table 4 in data/reference
   summary       mbsim summary: every file checked

@@ -7,13 +7,15 @@
 # ridesense_math:
 #   ridesense_pch_lib  (static library, -fPIC)  reused by every ridesense_<layer> library
 #   ridesense_pch_exe  (executable, -fPIE)      reused by the six tools
-# Two because GCC rejects a precompiled header made with other -fPIC/-fPIE settings. A
-# precompiled header changes what is parsed, never the code generated: the tools' outputs are
-# byte-identical with and without (checked with cmp, docs/performance.md). No source of lib/
+# Two because GCC rejects (-Winvalid-pch, then parses the headers itself) a precompiled header
+# made with other -fPIC/-fPIE settings or with a macro that the user does not define. A
+# precompiled header changes what is parsed, not the arithmetic: the objects differ only in the
+# order their functions are emitted and in the mangled names of a few lambdas, and the tools'
+# outputs are byte-identical with and without (checked with cmp, docs/performance.md). No source of lib/
 # defines a macro before its includes that the headers below read (EIGEN_* etc.); a source that
 # does must not be in a target that reuses these.
 #
-# ridesense_use_pch(<target>...): the libraries; ridesense_use_pch_exe(<target>...): the tools.
+# ridesense_use_pch(lib <target>...): the libraries; ridesense_use_pch(exe <target>...): the tools.
 
 set(ridesense_pch_common_headers
   <algorithm> <array> <cmath> <cstddef> <cstdint> <functional> <limits> <map> <memory>
@@ -32,18 +34,13 @@ if(RIDESENSE_PCH)
     <charconv> <exception> <iostream> <CLI/CLI.hpp>)
 endif()
 
-function(ridesense_use_pch)
-  if(RIDESENSE_PCH)
-    foreach(target ${ARGN})
-      target_precompile_headers(${target} REUSE_FROM ridesense_pch_lib)
-    endforeach()
+function(ridesense_use_pch kind)
+  if(NOT kind MATCHES "^(lib|exe)$")
+    message(FATAL_ERROR "ridesense_use_pch: kind must be lib or exe, got '${kind}'")
   endif()
-endfunction()
-
-function(ridesense_use_pch_exe)
   if(RIDESENSE_PCH)
     foreach(target ${ARGN})
-      target_precompile_headers(${target} REUSE_FROM ridesense_pch_exe)
+      target_precompile_headers(${target} REUSE_FROM ridesense_pch_${kind})
     endforeach()
   endif()
 endfunction()

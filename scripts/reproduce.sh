@@ -17,8 +17,9 @@ paper (6, 8-16), ours beside theirs.
 
 Stages:
   deps          scripts/install_deps.sh (apt-get, only what is missing)
-  build         Release build in build/ of the six tools only (mbsim, fitmodel, tuneq, ekf-run,
-                observability, evaluate); the tests and benchmarks are scripts/test.sh's
+  build         Release build in build/ of the six tools only (target ridesense_tools: mbsim,
+                fitmodel, tuneq, ekf-run, observability, evaluate); the tests and benchmarks
+                are scripts/test.sh's
   static        mbsim static: the static equilibrium of the paper's vehicle
   generate      mbsim generate: the 72-run reference dataset of Table 4 in data/reference
   summary       mbsim summary: every file checked
@@ -95,9 +96,10 @@ stage() {
 
 stage deps ./scripts/install_deps.sh
 stage configure cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
-# Only what the stages run: the six tools (tests and benchmarks are scripts/test.sh's; the same
-# build/ folder serves both, so test.sh then builds only the rest).
-stage build cmake --build build --parallel "${jobs}" --target mbsim fitmodel tuneq ekf-run observability evaluate
+# Only what the stages run: the six tools, target ridesense_tools of apps/CMakeLists.txt (tests and
+# benchmarks are scripts/test.sh's; the same build/ folder serves both, so test.sh then builds
+# only the rest).
+stage build cmake --build build --parallel "${jobs}" --target ridesense_tools
 stage static "${mbsim}" static --vehicle configs/vehicle.yaml
 stage generate "${mbsim}" generate --vehicle configs/vehicle.yaml --sensors configs/sensors.yaml \
   --scenarios scenarios/paper.yaml --out data/reference --jobs "${jobs}" "${force[@]}"

@@ -8,3 +8,5 @@ target_compile_definitions(bench_estimation PRIVATE RIDESENSE_SOURCE_DIR="${PROJ
 add_executable(bench_log_stream bench_log_stream.cpp)
 target_link_libraries(bench_log_stream PRIVATE ridesense::pipeline ridesense::reduced_fit benchmark::benchmark)
 target_compile_definitions(bench_log_stream PRIVATE RIDESENSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(bench_comfort bench_comfort.cpp)
+target_link_libraries(bench_comfort PRIVATE ridesense::comfort benchmark::benchmark)

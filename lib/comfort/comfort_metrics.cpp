@@ -169,17 +169,32 @@ SeatComfort evaluate_seat_comfort(const std::vector<Vec3>& specific_force, const
     throw std::invalid_argument("evaluate_seat_comfort: " + std::to_string(angular_acceleration.size()) +
                                 " angular-acceleration samples for " + std::to_string(specific_force.size()) +
                                 " specific-force samples");
+  // The channels in the order x, r_x, y, r_y, z, r_z (a bad one is refused in this order),
+  // weighted two at a time where they share a weighting (apply_weightings).
   const Weighting translational_w[3] = {Weighting::Wd, Weighting::Wd, Weighting::Wk};
+  const bool rotational = !angular_acceleration.empty();
+  std::vector<Weighting> weightings;
+  std::vector<std::vector<double>> channels;
+  for (int i = 0; i < 3; ++i) {
+    std::vector<double> channel(specific_force.size());
+    for (std::size_t j = 0; j < specific_force.size(); ++j) channel[j] = specific_force[j][i];
+    weightings.push_back(translational_w[i]);
+    channels.push_back(std::move(channel));
+    if (!rotational) continue;
+    std::vector<double> r(angular_acceleration.size());
+    for (std::size_t j = 0; j < angular_acceleration.size(); ++j) r[j] = angular_acceleration[j][i];
+    weightings.push_back(Weighting::We);
+    channels.push_back(std::move(r));
+  }
+  const std::vector<std::vector<double>> weighted = apply_weightings(weightings, channels, sample_rate);
   SeatComfort out;
   Vec3 rms_t = Vec3::Zero(), rms_r = Vec3::Zero();
-  std::vector<double> channel(specific_force.size());
+  const std::size_t per_axis = rotational ? 2 : 1;
   for (int i = 0; i < 3; ++i) {
-    for (std::size_t j = 0; j < specific_force.size(); ++j) channel[j] = specific_force[j][i];
-    out.translational[i] = axis_metrics(apply_weighting(translational_w[i], channel, sample_rate), sample_rate, tau);
+    out.translational[i] = axis_metrics(weighted[per_axis * std::size_t(i)], sample_rate, tau);
     rms_t[i] = out.translational[i].rms;
-    if (angular_acceleration.empty()) continue;
-    for (std::size_t j = 0; j < angular_acceleration.size(); ++j) channel[j] = angular_acceleration[j][i];
-    out.rotational[i] = axis_metrics(apply_weighting(Weighting::We, channel, sample_rate), sample_rate, tau);
+    if (!rotational) continue;
+    out.rotational[i] = axis_metrics(weighted[per_axis * std::size_t(i) + 1], sample_rate, tau);
     rms_r[i] = out.rotational[i].rms;
   }
   out.vibration_total_value = vibration_total_value(rms_t, rms_r, k);

@@ -44,5 +44,10 @@ struct PointMotion {
 /// f_P and omega_dot_B at `r` (frame B, from the CG [m]); `gravity` > 0 [m/s^2].
 PointMotion point_motion(const ChassisMotion& chassis, const Vec3& r, double gravity);
 
+/// point_motion at each of the points `r` (frame B, from the CG [m]), the chassis' angular motion
+/// and rotation computed once for all of them: out[i] equals point_motion(chassis, r[i], gravity)
+/// bit for bit. `out` is resized to r.size().
+void point_motions(const ChassisMotion& chassis, const std::vector<Vec3>& r, double gravity, std::vector<PointMotion>& out);
+
 
 }  // namespace ridesense::comfort

@@ -2,6 +2,8 @@
 // (weighting.h has the equations, the constants and why the FFT route).
 #include "comfort/weighting.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -89,7 +91,10 @@ double min_sample_rate(Weighting w) {
   return 2.0 * evaluation_upper_frequency(w) * std::pow(2.0, 1.0 / 6.0);
 }
 
-std::vector<double> apply_weighting(Weighting w, const std::vector<double>& signal, double sample_rate) {
+namespace {
+
+/// The checks of apply_weighting (its messages); returns the signal's mean.
+double checked_mean(Weighting w, const std::vector<double>& signal, double sample_rate) {
   const std::string who = std::string("apply_weighting(") + weighting_name(w) + "): ";
   if (!std::isfinite(sample_rate) || sample_rate < min_sample_rate(w))
     throw std::invalid_argument(who + "sample rate " + format_double(sample_rate) + " Hz is below " +
@@ -108,38 +113,131 @@ std::vector<double> apply_weighting(Weighting w, const std::vector<double>& sign
       throw std::invalid_argument(who + "sample " + std::to_string(i) + " is " + format_double(signal[i]));
     mean += signal[i];
   }
-  mean /= double(n);
+  return mean / double(n);
+}
 
+/// The padded transform size: the power of two N >= 2 n.
+std::size_t padded_size(std::size_t n) {
   std::size_t big_n = 1;
   while (big_n < 2 * n) big_n <<= 1;
-  std::vector<cd> x(big_n, cd(0.0, 0.0));
-  for (std::size_t i = 0; i < n; ++i) x[i] = cd(signal[i] - mean, 0.0);
-  math::fft(x, false);
-  // H at the bins, kept per thread for the last weighting, rate and size (a seat's axes and
-  // every run of a dataset share them): the same values as computed afresh.
+  return big_n;
+}
+
+/// H at the bins k = 0 .. N/2 of an N-point transform at `sample_rate`, kept per thread for the
+/// last eight (weighting, rate, size) asked: a seat's axes and every run of a dataset share them,
+/// and a reference's sample rate may differ from its estimate's in the last bit ((n - 1) / (t_n -
+/// t_0) of each file's times), so one entry per weighting would be recomputed at each switch. The
+/// values are those computed afresh.
+const std::vector<cd>& response_bins(Weighting w, double sample_rate, std::size_t big_n) {
   struct Response {
     Weighting w;
     double sample_rate = 0.0;
     std::vector<cd> h;  // bins 0 .. big_n / 2
   };
-  thread_local Response cache[4];
-  Response& r = cache[static_cast<int>(w) & 3];
-  if (r.w != w || r.sample_rate != sample_rate || r.h.size() != big_n / 2 + 1) {
-    std::vector<cd> h(big_n / 2 + 1);
-    h[0] = weighting_response(w, 0.0);
-    for (std::size_t k = 1; k <= big_n / 2; ++k) h[k] = weighting_response(w, double(k) * sample_rate / double(big_n));
-    r = {w, sample_rate, std::move(h)};
+  constexpr std::size_t kEntries = 8;
+  thread_local std::vector<Response> cache;  // the most recently used last
+  for (std::size_t i = cache.size(); i-- > 0;) {
+    if (cache[i].w == w && cache[i].sample_rate == sample_rate && cache[i].h.size() == big_n / 2 + 1) {
+      if (i + 1 != cache.size()) std::rotate(cache.begin() + long(i), cache.begin() + long(i) + 1, cache.end());
+      return cache.back().h;
+    }
   }
-  x[0] *= r.h[0];
+  std::vector<cd> h(big_n / 2 + 1);
+  h[0] = weighting_response(w, 0.0);
+  for (std::size_t k = 1; k <= big_n / 2; ++k) h[k] = weighting_response(w, double(k) * sample_rate / double(big_n));
+  if (cache.size() == kEntries) cache.erase(cache.begin());
+  cache.push_back({w, sample_rate, std::move(h)});
+  return cache.back().h;
+}
+
+}  // namespace
+
+void check_weighting_input(Weighting w, const std::vector<double>& signal, double sample_rate) {
+  (void)checked_mean(w, signal, sample_rate);
+}
+
+std::vector<double> apply_weighting(Weighting w, const std::vector<double>& signal, double sample_rate) {
+  const double mean = checked_mean(w, signal, sample_rate);
+  const std::size_t n = signal.size(), big_n = padded_size(n);
+  std::vector<cd> x(big_n, cd(0.0, 0.0));
+  for (std::size_t i = 0; i < n; ++i) x[i] = cd(signal[i] - mean, 0.0);
+  math::fft(x, false);
+  const std::vector<cd>& h = response_bins(w, sample_rate, big_n);
+  x[0] *= h[0];
   for (std::size_t k = 1; k <= big_n / 2; ++k) {
-    const cd h = r.h[k];
-    x[k] *= h;
-    if (k != big_n - k) x[big_n - k] *= std::conj(h);
+    x[k] *= h[k];
+    if (k != big_n - k) x[big_n - k] *= std::conj(h[k]);
   }
   math::fft(x, true);
   std::vector<double> out(n);
   const double scale = 1.0 / double(big_n);
   for (std::size_t i = 0; i < n; ++i) out[i] = x[i].real() * scale;
+  return out;
+}
+
+std::array<std::vector<double>, 2> apply_weighting_pair(Weighting w, const std::vector<double>& a,
+                                                        const std::vector<double>& b, double sample_rate) {
+  const double mean_a = checked_mean(w, a, sample_rate);
+  const double mean_b = checked_mean(w, b, sample_rate);
+  if (a.size() != b.size())
+    throw std::invalid_argument(std::string("apply_weighting_pair(") + weighting_name(w) + "): " +
+                                std::to_string(a.size()) + " and " + std::to_string(b.size()) +
+                                " samples, expected equal lengths");
+  const std::size_t n = a.size(), big_n = padded_size(n);
+  std::vector<cd> x(big_n, cd(0.0, 0.0));
+  for (std::size_t i = 0; i < n; ++i) x[i] = cd(a[i] - mean_a, b[i] - mean_b);
+  math::fft(x, false);
+  const std::vector<cd>& h = response_bins(w, sample_rate, big_n);
+  // The bins 0 and N/2 are their own mirror: a real signal's weighted output takes only the real
+  // part of H there (apply_weighting keeps the real part of the product), so the pair does too,
+  // which keeps the two signals apart.
+  x[0] *= h[0].real();
+  x[big_n / 2] *= h[big_n / 2].real();
+  for (std::size_t k = 1; k < big_n / 2; ++k) {
+    x[k] *= h[k];
+    x[big_n - k] *= std::conj(h[k]);
+  }
+  math::fft(x, true);
+  std::array<std::vector<double>, 2> out{std::vector<double>(n), std::vector<double>(n)};
+  const double scale = 1.0 / double(big_n);
+  for (std::size_t i = 0; i < n; ++i) {
+    out[0][i] = x[i].real() * scale;
+    out[1][i] = x[i].imag() * scale;
+  }
+  return out;
+}
+
+std::vector<std::vector<double>> apply_weightings(const std::vector<Weighting>& weightings,
+                                                 const std::vector<std::vector<double>>& signals, double sample_rate) {
+  if (weightings.size() != signals.size())
+    throw std::invalid_argument("apply_weightings: " + std::to_string(weightings.size()) + " weightings for " +
+                                std::to_string(signals.size()) + " signals");
+  // A signal equal to its mean everywhere (a zero roll acceleration on a symmetric run) weights to
+  // zeros: it is given them directly, unpaired, so that it stays exactly zero (in a pair it would
+  // take a few ulp of its partner's round-off).
+  std::vector<std::vector<double>> out(signals.size());
+  std::vector<bool> done(signals.size(), false);
+  for (std::size_t i = 0; i < signals.size(); ++i) {
+    const double mean = checked_mean(weightings[i], signals[i], sample_rate);
+    if (std::all_of(signals[i].begin(), signals[i].end(), [mean](double v) { return v - mean == 0.0; })) {
+      out[i].assign(signals[i].size(), 0.0);
+      done[i] = true;
+    }
+  }
+  for (std::size_t i = 0; i < signals.size(); ++i) {
+    if (done[i]) continue;
+    std::size_t j = i + 1;
+    while (j < signals.size() && (done[j] || weightings[j] != weightings[i] || signals[j].size() != signals[i].size())) ++j;
+    if (j < signals.size()) {
+      std::array<std::vector<double>, 2> pair = apply_weighting_pair(weightings[i], signals[i], signals[j], sample_rate);
+      out[i] = std::move(pair[0]);
+      out[j] = std::move(pair[1]);
+      done[j] = true;
+    } else {
+      out[i] = apply_weighting(weightings[i], signals[i], sample_rate);
+    }
+    done[i] = true;
+  }
   return out;
 }
 

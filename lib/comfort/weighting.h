@@ -23,7 +23,7 @@
 // An absent stage (f = infinity) is a factor 1. The upward step's (f5/f6)^2 makes its gain
 // (f5/f6)^2 at 0 Hz and 1 at high frequency: Wk is about 0.48 at 1 Hz and 1.05 at 6.3 Hz.
 //
-// Discretisation (apply_weighting): in the frequency domain. The signal, its mean removed, is
+// Discretisation (apply_weighting; apply_weighting_pair for two signals at once): in the frequency domain. The signal, its mean removed, is
 // zero-padded to a power of two N >= 2 n, transformed (math/spectral.h's radix-2 FFT), each bin k (f_k = k fs/N,
 // 0 <= f_k <= fs/2) is multiplied by the analytic H(j 2 pi f_k) (its conjugate on the mirrored
 // bin), and transformed back; the first n samples are the weighted signal. Why this and not a
@@ -41,6 +41,7 @@
 // the 1/3-octave centres 0.5-80 Hz (Wf: 0.1-0.5 Hz); see docs/comfort.md.
 #pragma once
 
+#include <array>
 #include <complex>
 #include <vector>
 
@@ -94,5 +95,26 @@ double min_sample_rate(Weighting w);
 /// Throws std::invalid_argument (one line naming the value) if sample_rate is not finite or below
 /// min_sample_rate, if the record is shorter than min_duration, or if a sample is not finite.
 std::vector<double> apply_weighting(Weighting w, const std::vector<double>& signal, double sample_rate);
+
+/// apply_weighting's checks of one signal alone, with its messages (no transform): lets a caller
+/// that weights several signals together refuse a bad one in its own order.
+void check_weighting_input(Weighting w, const std::vector<double>& signal, double sample_rate);
+
+/// Two signals of equal length weighted by one transform pair: the FFT of a + i b, each bin times
+/// H (its conjugate on the mirrored bin, the real part of H on bins 0 and N/2), back; the real
+/// part is a's weighted signal, the imaginary part b's. H is Hermitian, so the filter is real and
+/// the two do not mix: each output equals apply_weighting's to round-off (a few ulp of the larger
+/// signal's amplitude, weighting_test: PairEqualsTwoSingleWeightings), for half the transforms.
+/// Throws as apply_weighting for a (first) or b, and for unequal lengths.
+std::array<std::vector<double>, 2> apply_weighting_pair(Weighting w, const std::vector<double>& a,
+                                                        const std::vector<double>& b, double sample_rate);
+
+/// signals[i] weighted by weightings[i] (equal counts), all at `sample_rate`: each signal checked
+/// first, in the list's order (apply_weighting's message for the first bad one), then the signals
+/// of one weighting and length weighted two at a time (apply_weighting_pair, in the list's order;
+/// a last one alone by apply_weighting; a signal equal to its mean everywhere gets zeros, exactly
+/// apply_weighting's). Returns the weighted signals in the list's order.
+std::vector<std::vector<double>> apply_weightings(const std::vector<Weighting>& weightings,
+                                                 const std::vector<std::vector<double>>& signals, double sample_rate);
 
 }  // namespace ridesense::comfort

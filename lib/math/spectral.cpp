@@ -40,6 +40,17 @@ const std::vector<std::complex<double>>& twiddles(std::size_t n, bool inverse) {
   return t;
 }
 
+/// The bit-reversal permutation of a radix-2 transform's input, in place.
+void bit_reverse(std::vector<std::complex<double>>& a) {
+  const std::size_t n = a.size();
+  for (std::size_t i = 1, j = 0; i < n; ++i) {
+    std::size_t bit = n >> 1;
+    for (; j & bit; bit >>= 1) j ^= bit;
+    j ^= bit;
+    if (i < j) std::swap(a[i], a[j]);
+  }
+}
+
 }  // namespace
 
 void fft(std::vector<std::complex<double>>& a, bool inverse) {
@@ -47,13 +58,46 @@ void fft(std::vector<std::complex<double>>& a, bool inverse) {
   if (!is_power_of_two(n)) {
     fail("fft: size " + std::to_string(n) + " is not a power of two");
   }
-  // Bit-reversal permutation.
-  for (std::size_t i = 1, j = 0; i < n; ++i) {
-    std::size_t bit = n >> 1;
-    for (; j & bit; bit >>= 1) j ^= bit;
-    j ^= bit;
-    if (i < j) std::swap(a[i], a[j]);
+  bit_reverse(a);
+  // The butterflies on the interleaved doubles (re, im): the same products and sums, in the same
+  // order, as std::complex's operator* (ar tr - ai ti, ar ti + ai tr) without its NaN branch, so
+  // the loop vectorises and the values are bit for bit those of the complex arithmetic
+  // (spectral_test: FftEqualsComplexArithmeticBitForBit). Each stage first gathers its twiddles
+  // (every stride-th of the table) into a contiguous buffer.
+  const std::vector<std::complex<double>>& twiddle = twiddles(n, inverse);
+  const double* w = reinterpret_cast<const double*>(twiddle.data());
+  double* d = reinterpret_cast<double*>(a.data());
+  thread_local std::vector<double> stage;
+  stage.resize(n);  // n/2 complex twiddles at most
+  for (std::size_t len = 2; len <= n; len <<= 1) {
+    const std::size_t half = len / 2, stride = n / len;
+    for (std::size_t k = 0; k < half; ++k) {
+      stage[2 * k] = w[2 * k * stride];
+      stage[2 * k + 1] = w[2 * k * stride + 1];
+    }
+    const double* t = stage.data();
+    for (std::size_t start = 0; start < n; start += len) {
+      double* p = d + 2 * start;
+      double* q = p + 2 * half;
+      for (std::size_t k = 0; k < half; ++k) {
+        const double ar = q[2 * k], ai = q[2 * k + 1], tr = t[2 * k], ti = t[2 * k + 1];
+        const double vr = ar * tr - ai * ti, vi = ar * ti + ai * tr;
+        const double ur = p[2 * k], ui = p[2 * k + 1];
+        p[2 * k] = ur + vr;
+        p[2 * k + 1] = ui + vi;
+        q[2 * k] = ur - vr;
+        q[2 * k + 1] = ui - vi;
+      }
+    }
   }
+}
+
+void fft_complex_arithmetic(std::vector<std::complex<double>>& a, bool inverse) {
+  const std::size_t n = a.size();
+  if (!is_power_of_two(n)) {
+    fail("fft: size " + std::to_string(n) + " is not a power of two");
+  }
+  bit_reverse(a);
   const std::vector<std::complex<double>>& twiddle = twiddles(n, inverse);
   for (std::size_t len = 2; len <= n; len <<= 1) {
     const std::size_t half = len / 2, stride = n / len;

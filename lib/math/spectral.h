@@ -29,6 +29,11 @@ namespace ridesense::math {
 /// recurrence), so results are deterministic and accurate to a few ulp times log2 N.
 void fft(std::vector<std::complex<double>>& a, bool inverse);
 
+/// The same transform with its butterflies on std::complex (operator*, with its NaN branch), as
+/// fft was written before it worked on the interleaved doubles: the reference that fft equals bit
+/// for bit (spectral_test) and the "before" of bench_comfort. About 3 times slower; use fft.
+void fft_complex_arithmetic(std::vector<std::complex<double>>& a, bool inverse);
+
 /// Welch auto- and cross-spectra of two signals on a common grid.
 struct Spectra {
   std::vector<double> frequency;          ///< f_k = k fs / segment, k = 0..segment/2 [cycles/unit]

@@ -83,38 +83,68 @@ double sample_rate_of(const std::vector<double>& t, const std::string& path) {
 
 /// comfort::evaluate_seat_comfort's metrics at each seat, the rotational axes weighted once: the
 /// angular acceleration is the chassis's, the same at every seat (comfort::point_motion), so are
-/// its weighted r.m.s. values. The weightings run in evaluate_seat_comfort's order (x, r_x, y,
-/// r_y, z, r_z), so that a record it refuses is refused with the same message.
+/// its weighted r.m.s. values. Every seat's channels are checked first, seat by seat, in
+/// evaluate_seat_comfort's order (x, r_x, y, r_y, z, r_z; the rotational ones with the first
+/// seat), so that a record it refuses is refused with the same message; then all channels are
+/// weighted together, two at a time where they share a weighting (comfort::apply_weightings:
+/// each seat's x and y, the seats' z, r_x and r_y).
 std::vector<SeatMetrics> seat_metrics(const Motion& m, const ComfortOptions& o, const std::string& path) {
   const double fs = sample_rate_of(m.time, path);
   const comfort::Weighting translational[3] = {comfort::Weighting::Wd, comfort::Weighting::Wd, comfort::Weighting::Wk};
-  std::vector<SeatMetrics> out;
+  // The channels of every seat, from one pass over the samples (comfort::point_motions: the
+  // chassis' rotation once per sample for all seats).
+  const std::size_t n = m.chassis.size(), seats = o.seats.size();
+  std::vector<Vec3> positions;
+  for (const vehicle::SeatPoint& seat : o.seats) positions.push_back(seat.position);
+  std::vector<std::array<std::vector<double>, 3>> force(seats);
+  std::array<std::vector<double>, 3> angular;
+  for (auto& f : force)
+    for (auto& c : f) c.resize(n);
+  for (auto& c : angular) c.resize(n);
+  std::vector<comfort::PointMotion> p;
+  for (std::size_t j = 0; j < n; ++j) {
+    comfort::point_motions(m.chassis[j], positions, o.gravity, p);
+    for (std::size_t s = 0; s < seats; ++s)
+      for (int i = 0; i < 3; ++i) force[s][std::size_t(i)][j] = p[s].specific_force[i];
+    for (int i = 0; i < 3; ++i) angular[std::size_t(i)][j] = p.front().angular_acceleration[i];
+  }
+  std::vector<comfort::Weighting> weightings;
+  std::vector<std::vector<double>> channels;
+  std::array<std::size_t, 3> rotational{}, translational_of_seat{};
+  std::vector<std::array<std::size_t, 3>> translational_index;
+  auto add = [&](comfort::Weighting w, std::vector<double>&& channel, const vehicle::SeatPoint& seat) {
+    try {
+      comfort::check_weighting_input(w, channel, fs);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(path + ": seat '" + seat.name + "': " + e.what());
+    }
+    weightings.push_back(w);
+    channels.push_back(std::move(channel));
+    return channels.size() - 1;
+  };
+  for (std::size_t s = 0; s < seats; ++s) {
+    for (int i = 0; i < 3; ++i) {
+      translational_of_seat[std::size_t(i)] = add(translational[i], std::move(force[s][std::size_t(i)]), o.seats[s]);
+      if (s == 0) rotational[std::size_t(i)] = add(comfort::Weighting::We, std::move(angular[std::size_t(i)]), o.seats[s]);
+    }
+    translational_index.push_back(translational_of_seat);
+  }
+  const std::vector<std::vector<double>> weighted = comfort::apply_weightings(weightings, channels, fs);
   Vec3 rms_r = Vec3::Zero();
-  std::vector<double> channel(m.chassis.size());
+  for (int i = 0; i < 3; ++i) rms_r[i] = comfort::weighted_rms(weighted[rotational[std::size_t(i)]]);
+  std::vector<SeatMetrics> out;
   for (std::size_t s = 0; s < o.seats.size(); ++s) {
-    const vehicle::SeatPoint& seat = o.seats[s];
-    std::vector<comfort::PointMotion> p;
-    p.reserve(m.chassis.size());
-    for (const comfort::ChassisMotion& c : m.chassis) p.push_back(comfort::point_motion(c, seat.position, o.gravity));
     SeatMetrics metrics;
     Vec3 rms_t = Vec3::Zero();
     try {
-      for (int i = 0; i < 3; ++i) {
-        for (std::size_t j = 0; j < p.size(); ++j) channel[j] = p[j].specific_force[i];
-        const std::vector<double> a_w = comfort::apply_weighting(translational[i], channel, fs);
-        rms_t[i] = comfort::weighted_rms(a_w);
-        if (i == 2) {
-          metrics.a_wz = rms_t[i];
-          metrics.vdv_z = comfort::vibration_dose_value(a_w, fs);
-          metrics.mtvv_z = comfort::mtvv(a_w, fs);
-        }
-        if (s > 0) continue;
-        for (std::size_t j = 0; j < p.size(); ++j) channel[j] = p[j].angular_acceleration[i];
-        rms_r[i] = comfort::weighted_rms(comfort::apply_weighting(comfort::Weighting::We, channel, fs));
-      }
+      for (int i = 0; i < 3; ++i) rms_t[i] = comfort::weighted_rms(weighted[translational_index[s][std::size_t(i)]]);
+      const std::vector<double>& a_wz = weighted[translational_index[s][2]];
+      metrics.a_wz = rms_t[2];
+      metrics.vdv_z = comfort::vibration_dose_value(a_wz, fs);
+      metrics.mtvv_z = comfort::mtvv(a_wz, fs);
       metrics.a_v = comfort::vibration_total_value(rms_t, rms_r);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(path + ": seat '" + seat.name + "': " + e.what());
+      throw std::invalid_argument(path + ": seat '" + o.seats[s].name + "': " + e.what());
     }
     out.push_back(metrics);
   }

@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include <vector>
+
 #include <gtest/gtest.h>
 
 namespace ridesense::comfort {
@@ -69,6 +71,29 @@ TEST(SeatMotion, ASeatOutsideAnyPlausibleBodyIsNamed) {
   EXPECT_NE(e.find("'rear'"), std::string::npos) << e;
   EXPECT_NE(e.find("z = 4.5 m"), std::string::npos) << e;
   EXPECT_NE(check_seat_point({"nan", Vec3(std::nan(""), 0, 0)}).find("x = nan"), std::string::npos);
+}
+
+TEST(SeatMotion, SeveralPointsAtOnceEqualOneAtATime) {
+  ChassisMotion c;
+  c.z_ddot = 1.7;
+  c.roll = 0.031;
+  c.pitch = -0.022;
+  c.roll_rate = 0.4;
+  c.pitch_rate = -0.25;
+  c.roll_acceleration = 3.1;
+  c.pitch_acceleration = -1.9;
+  const std::vector<Vec3> r = {Vec3(0.10, 0.37, 0.20), Vec3(-0.75, -0.37, 0.22), Vec3(1.2, 0.0, -0.1)};
+  std::vector<PointMotion> all;
+  point_motions(c, r, 9.81, all);
+  ASSERT_EQ(all.size(), r.size());
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const PointMotion one = point_motion(c, r[i], 9.81);
+    EXPECT_EQ(all[i].specific_force, one.specific_force) << i;
+    EXPECT_EQ(all[i].angular_acceleration, one.angular_acceleration) << i;
+  }
+  EXPECT_NE(all[0].specific_force, all[1].specific_force);  // the points do differ
+  point_motions(c, {}, 9.81, all);
+  EXPECT_TRUE(all.empty());
 }
 
 }  // namespace

@@ -205,6 +205,70 @@ TEST(Weighting, ConstantOffsetIsRemovedAndTheOperationIsLinear) {
   EXPECT_LT(off, 1e-12);
 }
 
+// Two signals through one transform pair: each output equals its own weighting's to round-off,
+// also for very different amplitudes (an x and a near-zero y), and the lone path of
+// apply_weightings is apply_weighting itself.
+TEST(Weighting, PairEqualsTwoSingleWeightings) {
+  const double fs = 1000.0;
+  const std::size_t n = 5001;
+  std::vector<double> a(n), b(n), tiny(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = double(i) / fs;
+    a[i] = 9.81 + std::sin(2 * kPi * 1.3 * t) + 0.2 * std::sin(2 * kPi * 47.0 * t + 1.0);
+    b[i] = 0.5 * std::cos(2 * kPi * 6.3 * t + 0.3) - 0.1 * t;
+    tiny[i] = 1e-9 * std::sin(2 * kPi * 2.0 * t);
+  }
+  for (Weighting w : {Weighting::Wk, Weighting::Wd, Weighting::We}) {
+    const auto pair = apply_weighting_pair(w, a, b, fs);
+    const auto wa = apply_weighting(w, a, fs), wb = apply_weighting(w, b, fs);
+    double da = 0.0, db = 0.0, peak = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      da = std::max(da, std::abs(pair[0][i] - wa[i]));
+      db = std::max(db, std::abs(pair[1][i] - wb[i]));
+      peak = std::max(peak, std::abs(wa[i]));
+    }
+    EXPECT_LT(da, 1e-13 * peak) << weighting_name(w);
+    EXPECT_LT(db, 1e-13 * peak) << weighting_name(w);
+    // A pair with a signal 1e9 times smaller: its output is exact to the larger one's round-off.
+    const auto mixed = apply_weighting_pair(w, a, tiny, fs);
+    const auto wt = apply_weighting(w, tiny, fs);
+    double dt = 0.0, peak_t = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      dt = std::max(dt, std::abs(mixed[1][i] - wt[i]));
+      peak_t = std::max(peak_t, std::abs(wt[i]));
+    }
+    EXPECT_LT(dt, 1e-13 * peak) << weighting_name(w);
+    EXPECT_GT(peak_t, 1e3 * dt) << weighting_name(w);  // the small signal is still resolved
+  }
+  // Wd, Wk, Wd, Wd: the pair (0, 2), the Wk one alone, the last Wd alone.
+  const auto all = apply_weightings({Weighting::Wd, Weighting::Wk, Weighting::Wd, Weighting::Wd}, {a, b, b, tiny}, fs);
+  ASSERT_EQ(all.size(), 4u);
+  EXPECT_EQ(all[1], apply_weighting(Weighting::Wk, b, fs));  // alone: bit for bit
+  EXPECT_EQ(all[3], apply_weighting(Weighting::Wd, tiny, fs));
+  const auto p02 = apply_weighting_pair(Weighting::Wd, a, b, fs);
+  EXPECT_EQ(all[0], p02[0]);
+  EXPECT_EQ(all[2], p02[1]);
+}
+
+TEST(Weighting, SeveralSignalsAreCheckedInTheListsOrder) {
+  const double fs = 1000.0;
+  std::vector<double> ok(5000, 0.0), bad1 = ok, bad2 = ok;
+  bad1[17] = std::numeric_limits<double>::quiet_NaN();
+  bad2[4321] = std::numeric_limits<double>::infinity();
+  for (const auto& [list, expected] : std::vector<std::pair<std::vector<std::vector<double>>, std::string>>{
+           {{ok, bad1, bad2}, "apply_weighting(Wd): sample 17 is nan"},
+           {{ok, ok, bad2}, "apply_weighting(Wk): sample 4321 is inf"}}) {
+    try {
+      apply_weightings({Weighting::Wd, Weighting::Wd, Weighting::Wk}, list, fs);
+      ADD_FAILURE() << "accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()), expected);
+    }
+  }
+  EXPECT_THROW(apply_weightings({Weighting::Wd}, {ok, ok}, fs), std::invalid_argument);
+  EXPECT_THROW(apply_weighting_pair(Weighting::Wd, ok, std::vector<double>(6000, 0.0), fs), std::invalid_argument);
+}
+
 TEST(Weighting, BadInputs) {
   const double fs = 1000.0;
   const std::vector<double> ok(5000, 0.0);  // exactly 5 s = 2 / 0.4 Hz: accepted

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <complex>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -52,6 +53,23 @@ TEST(Fft, MatchesDirectDft) {
       for (std::size_t k = 0; k < n; ++k) {
         EXPECT_LT(std::abs(fast[k] - reference[k]), kTol * scale) << "n " << n << " k " << k;
       }
+    }
+  }
+}
+
+TEST(Fft, EqualsComplexArithmeticBitForBit) {
+  NormalStream stream(13);
+  for (std::size_t n : {1u, 2u, 4u, 64u, 1024u, 16384u}) {
+    std::vector<std::complex<double>> a(n);
+    for (auto& v : a) v = {stream.normal(), 1e-3 * stream.normal()};
+    for (bool inverse : {false, true}) {
+      auto fast = a, reference = a;
+      fft(fast, inverse);
+      fft_complex_arithmetic(reference, inverse);
+      std::size_t differing = 0;
+      for (std::size_t k = 0; k < n; ++k)
+        differing += (fast[k].real() != reference[k].real() || fast[k].imag() != reference[k].imag()) ? 1 : 0;
+      EXPECT_EQ(differing, 0u) << "n " << n << " inverse " << inverse;
     }
   }
 }

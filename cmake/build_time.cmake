@@ -23,12 +23,12 @@ set(ridesense_pch_common_headers
   <Eigen/Core> <Eigen/Geometry> <Eigen/Cholesky>)
 
 if(RIDESENSE_PCH)
-  add_library(ridesense_pch_lib STATIC ${CMAKE_CURRENT_LIST_DIR}/pch_stub.cpp)
+  add_library(ridesense_pch_lib STATIC ${CMAKE_CURRENT_LIST_DIR}/pch_source_lib.cpp)
   target_link_libraries(ridesense_pch_lib PRIVATE Eigen3::Eigen yaml-cpp)
   target_precompile_headers(ridesense_pch_lib PRIVATE ${ridesense_pch_common_headers}
     <yaml-cpp/yaml.h>)
 
-  add_executable(ridesense_pch_exe ${CMAKE_CURRENT_LIST_DIR}/pch_stub_main.cpp)
+  add_executable(ridesense_pch_exe ${CMAKE_CURRENT_LIST_DIR}/pch_source_exe.cpp)
   target_link_libraries(ridesense_pch_exe PRIVATE Eigen3::Eigen CLI11::CLI11)
   target_precompile_headers(ridesense_pch_exe PRIVATE ${ridesense_pch_common_headers}
     <charconv> <exception> <iostream> <CLI/CLI.hpp>)

@@ -28,12 +28,15 @@ Stages:
   tuneq         tuneq: Q, R, sigma^2(zr_dot) -> models/tuning.yaml (the default, improved filter)
   tuneq-paper   tuneq --variant paper -> models/tuning_paper.yaml (the paper's filter exactly)
   ekf-run       both estimators over the 72 runs, with the RTS smoother -> results/baseline/<estimator>/
-  ekf-run-paper the same with the paper's filter -> results/paper_estimator/baseline/<estimator>/
+  ekf-run-paper the same with the paper's filter -> results/paper_estimator/baseline/<estimator>/,
+                kept as score files only (evaluate score --remove-estimates: the errors and the
+                consistency statistics the report reads; re-run ekf-run for the estimates)
   observability ranks of Tables 8-9 -> results/observability
   generate-tangential  mbsim generate with configs/vehicle_tangential.yaml (tangential tyre
                 forces) -> data/reference_tangential, then mbsim summary of it
   ekf-run-tangential   both tunings on it -> results/tangential/baseline,
-                results/paper_estimator/tangential/baseline (Tables 10-11 on it)
+                results/paper_estimator/tangential/baseline (Tables 10-11 on it; score files
+                only, as ekf-run-paper)
   perturbation  scripts/sweep_perturbation.sh --sets 25: the paper's 5 perturbed vehicles (Tables
                 12-13) and 20 more (pooled apart), re-fitted models
   noise         scripts/sweep_noise.sh: 0.5 and 0.25 of the sensor noise (Tables 14-16)
@@ -122,8 +125,34 @@ ekf_run() {
   build/apps/ekf-run "$1" --model models/reduced.yaml --tuning "$2" --out "$3" --jobs "${jobs}" --quiet \
     "${filter_force[@]}" "${@:5}" > "$4"
 }
+# scored_ekf_run <reference folder> <tuning> <out> <stdout file>: ekf_run, then each estimator
+# folder of <out> scored into its scores.tsv and its estimate files removed (evaluate score
+# --remove-estimates: the score file is written, synced and renamed first), as the sweeps'
+# --scores-only does. For the folders whose tables (10-11 and consistency) the report reads from
+# the score files alone: the paper's filter, and the tangential reference. Skipped (without
+# --force) while both score files are newer than the tuning, the model, the two tools and every
+# reference file; a stopped run is still listed (ekf-run's FAILED lines) and the others scored.
+scored_ekf_run() {
+  local ref="$1" tuning="$2" out="$3" status=0 e oldest=""
+  if ((!${#force[@]})); then
+    for e in imu imu+deflection; do
+      [[ -f "${out}/${e}/scores.tsv" ]] || { oldest=""; break; }
+      [[ -z "${oldest}" || "${out}/${e}/scores.tsv" -ot "${oldest}" ]] && oldest="${out}/${e}/scores.tsv"
+    done
+    if [[ -n "${oldest}" && -z "$(find "${tuning}" models/reduced.yaml build/apps/ekf-run build/apps/evaluate \
+          "${ref}" -newer "${oldest}" -print -quit)" ]]; then
+      echo "${out}: its score files are newer than the tuning, the model, the tools and the reference files: skipped"
+      return 0
+    fi
+  fi
+  ekf_run "$@" || status=1
+  if [[ -d "${out}" ]]; then
+    build/apps/evaluate score "${out}" --reference "${ref}" --remove-estimates --jobs "${jobs}" || status=1
+  fi
+  return "${status}"
+}
 stage ekf-run ekf_run data/reference models/tuning.yaml results/baseline results/ekf_run_stdout.txt --smoother rts
-stage ekf-run-paper ekf_run data/reference models/tuning_paper.yaml results/paper_estimator/baseline \
+stage ekf-run-paper scored_ekf_run data/reference models/tuning_paper.yaml results/paper_estimator/baseline \
   results/paper_estimator/ekf_run_stdout.txt
 stage observability bash -c "build/apps/observability --model models/reduced.yaml --data data/reference \
   --out results/observability --jobs ${jobs} > results/observability_stdout.txt"
@@ -147,9 +176,9 @@ stage generate-tangential tangential
 # FAILED lines) and left to the report.
 ekf_run_tangential() {
   local status=0
-  ekf_run data/reference_tangential models/tuning.yaml results/tangential/baseline \
+  scored_ekf_run data/reference_tangential models/tuning.yaml results/tangential/baseline \
     results/tangential/ekf_run_stdout.txt || status=1
-  ekf_run data/reference_tangential models/tuning_paper.yaml results/paper_estimator/tangential/baseline \
+  scored_ekf_run data/reference_tangential models/tuning_paper.yaml results/paper_estimator/tangential/baseline \
     results/paper_estimator/tangential/ekf_run_stdout.txt || status=1
   return "${status}"
 }

@@ -20,10 +20,12 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "evaluation/metrics.h"
+#include "pipeline/consistency.h"
 #include "pipeline/estimation.h"
 #include "vehicle/scenario.h"
 
@@ -87,6 +89,13 @@ struct EvaluatedRun {
   RunComparison errors;    ///< of the signals as they are (Tables 6, 10-11, 14-16)
   RunComparison relative;  ///< relative to the steady state (Tables 12-13)
   const RunComparison& get(bool relative_errors) const { return relative_errors ? relative : errors; }
+  /// The filter's consistency statistics of `path` (pipeline/consistency.h), when they are known
+  /// without reading the file: `consistency_known` is set by score_folder and by a score file of
+  /// version 2 (pipeline/run_scores.h), and then `consistency` is what read_run_consistency(path)
+  /// returns (nullopt for a smoothed run and for a file without /innovation). Otherwise (runs of
+  /// evaluate_estimates, or a version-1 score file) read it from the file.
+  bool consistency_known = false;
+  std::optional<RunConsistency> consistency;
 };
 
 /// The reference runs of a folder, each read once on first use (only the root attributes and the

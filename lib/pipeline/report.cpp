@@ -333,15 +333,19 @@ ReportSection comfort_section(const ReportOptions& o, std::ostream* log) {
 
 // ---- consistency ---------------------------------------------------------------------------
 
-/// The consistency table of the full estimate files among `runs` (those written with
-/// --states-only have no /innovation and are skipped): mean NIS (and NEES) per run against its
+/// The consistency table of the full estimate files among `runs`, or of the statistics their
+/// score files kept (those written with --states-only have no /innovation and are skipped): mean NIS (and NEES) per run against its
 /// chi-square 95 % band and the issue's [d/2, 2 d], per estimator and symmetric / asymmetric / all.
 ReportTable consistency_report_table(const std::vector<EvaluatedRun>& runs, const fs::path& dir, int jobs) {
   const std::string title = "Consistency: mean NIS and NEES per run against the chi-square 95 % band";
   std::vector<std::optional<RunConsistency>> read(runs.size());
   parallel_for_each(runs.size(), jobs, [&](std::size_t k) {
-    // The innovations are the filter's: not again for its smoothed states.
-    if (runs[k].smoother.empty()) read[k] = read_run_consistency(runs[k].path);
+    // The innovations are the filter's: not again for its smoothed states. From the score file
+    // where it has them (the estimates may be deleted: --remove-estimates), else from the file.
+    if (runs[k].consistency_known)
+      read[k] = runs[k].consistency;
+    else if (runs[k].smoother.empty())
+      read[k] = read_run_consistency(runs[k].path);
   });
   std::vector<ConsistencyRun> stats;
   for (std::size_t k = 0; k < runs.size(); ++k)

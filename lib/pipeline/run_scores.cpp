@@ -13,6 +13,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pipeline/parallel_for.h"
+
 namespace ridesense::pipeline {
 namespace {
 
@@ -40,7 +42,67 @@ std::array<MetricValues*, 4> value_groups(EvaluatedRun& r) {
   return {&r.errors.rmse, &r.errors.max_abs, &r.relative.rmse, &r.relative.max_abs};
 }
 
-constexpr std::size_t kRunFields = 6 + 4 * kMetricCount;
+/// A run line's fields: version 1 (no consistency), version 2 (six consistency fields after).
+constexpr std::size_t kRunFieldsV1 = 6 + 4 * kMetricCount;
+constexpr std::size_t kConsistencyFields = 6;
+constexpr std::size_t kRunFieldsV2 = kRunFieldsV1 + kConsistencyFields;
+
+/// The six consistency fields of a run line: K, m, mean NIS, m_s, mean NIS_s, mean NEES (integers
+/// as integers, the means %.17g); all six empty without statistics, the last three each empty
+/// where the file lacks that statistic.
+void append_consistency(const std::optional<RunConsistency>& c, std::string* out) {
+  if (!c) {
+    *out += std::string(kConsistencyFields, '\t');
+    return;
+  }
+  *out += "\t" + std::to_string(c->nis.updates) + "\t" + std::to_string(static_cast<long long>(c->nis.expected));
+  append_number(c->nis.mean, out);
+  if (c->sensor_nis) {
+    *out += "\t" + std::to_string(static_cast<long long>(c->sensor_nis->expected));
+    append_number(c->sensor_nis->mean, out);
+  } else {
+    *out += "\t\t";
+  }
+  if (c->nees)
+    append_number(c->nees->mean, out);
+  else
+    *out += "\t";
+}
+
+/// The six consistency fields of a run line from f[k] on (append_consistency's layout); `bad`
+/// makes the error naming the line.
+template <class Bad>
+std::optional<RunConsistency> parse_consistency(const std::vector<std::string>& f, std::size_t k, const Bad& bad) {
+  bool all_empty = true;
+  for (std::size_t j = k; j < k + kConsistencyFields; ++j) all_empty = all_empty && f[j].empty();
+  if (all_empty) return std::nullopt;
+  auto count = [&](std::size_t j, const char* what) {
+    char* end = nullptr;
+    errno = 0;
+    const unsigned long long v = std::strtoull(f[j].c_str(), &end, 10);
+    if (f[j].empty() || *end || errno || v == 0 || f[j][0] == '-')
+      throw bad(std::string(what) + " '" + f[j] + "' is not a positive integer");
+    return static_cast<std::size_t>(v);
+  };
+  auto mean = [&](std::size_t j, const char* what) {
+    char* end = nullptr;
+    const double v = std::strtod(f[j].c_str(), &end);
+    if (f[j].empty() || *end || !(v >= 0)) throw bad(std::string(what) + " '" + f[j] + "' is not a mean >= 0");
+    return v;
+  };
+  RunConsistency c;
+  c.nis.updates = count(k, "updates K");
+  c.nis.expected = static_cast<double>(count(k + 1, "measurement rows m"));
+  c.nis.mean = mean(k + 2, "mean NIS");
+  if (!f[k + 3].empty() || !f[k + 4].empty()) {
+    const std::size_t ms = count(k + 3, "sensor rows m_s");
+    if (static_cast<double>(ms) > c.nis.expected)
+      throw bad("sensor rows m_s = " + f[k + 3] + ", expected 1 to " + f[k + 1]);
+    c.sensor_nis = NormalisedErrorMean{c.nis.updates, static_cast<double>(ms), mean(k + 4, "mean NIS_s")};
+  }
+  if (!f[k + 5].empty()) c.nees = NormalisedErrorMean{c.nis.updates, kNeesExpected, mean(k + 5, "mean NEES")};
+  return c;
+}
 
 }  // namespace
 
@@ -71,6 +133,13 @@ FolderScores score_folder(const std::string& folder, ReferenceSet& references, c
   std::vector<std::string> paths;
   for (const auto& f : s.files) paths.push_back((fs::path(folder) / f.name).string());
   s.runs = evaluate_estimates(paths, references, options);
+  // The filter's consistency statistics, kept in the score file (the report's consistency table);
+  // the innovations are the filter's, so a smoothed run has none of its own.
+  parallel_for_each(s.runs.size(), options.jobs, [&](std::size_t k) {
+    EvaluatedRun& r = s.runs[k];
+    if (r.smoother.empty()) r.consistency = read_run_consistency(r.path);
+    r.consistency_known = true;
+  });
   return s;
 }
 
@@ -145,6 +214,9 @@ std::string scores_text(const FolderScores& scores, ReferenceSet& references) {
            references.get(r.id).fingerprint;
     for (const MetricValues* g : value_groups(r))
       for (double v : *g) append_number(v, &out);
+    if (!r.consistency_known)
+      throw std::logic_error(r.path + ": a run without its consistency statistics in a score file (score_folder sets them)");
+    append_consistency(r.consistency, &out);
     out += "\n";
   }
   return out;
@@ -158,6 +230,7 @@ std::optional<FolderScores> read_scores(const std::string& path, const std::stri
   std::string line;
   int n = 0;
   bool format_seen = false, version_seen = false;
+  int version = 0;
   auto bad = [&](const std::string& why) {
     return std::invalid_argument(path + ":" + std::to_string(n) + ": " + why +
                                  " (a score file of evaluate score: delete it and re-run the sweep's job)");
@@ -174,7 +247,12 @@ std::optional<FolderScores> read_scores(const std::string& path, const std::stri
     } else if (f[0] == "version") {
       if (f.size() != 2) throw bad("expected 'version<TAB><n>'");
       version_seen = true;
-      if (f[1] != std::to_string(kScoresFormatVersion)) return std::nullopt;
+      if (f[1] == "1")
+        version = 1;  // the errors only (still read: their numbers are those of version 2)
+      else if (f[1] == std::to_string(kScoresFormatVersion))
+        version = kScoresFormatVersion;
+      else
+        return std::nullopt;
     } else if (!version_seen) {
       throw bad("expected the version line second");
     } else if (f[0] == "file") {
@@ -189,7 +267,10 @@ std::optional<FolderScores> read_scores(const std::string& path, const std::stri
       if (f[3].empty() || *end || errno) throw bad("time '" + f[3] + "' is not an integer");
       s.files.push_back(std::move(sf));
     } else if (f[0] == "run") {
-      if (f.size() != kRunFields) throw bad(std::to_string(f.size()) + " fields, a run line has " + std::to_string(kRunFields));
+      const std::size_t fields = version == 1 ? kRunFieldsV1 : kRunFieldsV2;
+      if (f.size() != fields)
+        throw bad(std::to_string(f.size()) + " fields, a run line of version " + std::to_string(version) + " has " +
+                  std::to_string(fields));
       const ReferenceSet::Run& ref = references.get(f[2]);
       if (check_fingerprint && f[5] != ref.fingerprint)
         throw bad("scored against a reference with fingerprint '" + f[5] + "', but " + ref.path + " has '" +
@@ -208,6 +289,11 @@ std::optional<FolderScores> read_scores(const std::string& path, const std::stri
           if (f[k].empty() || *end) throw bad("'" + f[k] + "' is not a number");
           ++k;
         }
+      if (version >= 2) {
+        r.consistency_known = true;
+        r.consistency = parse_consistency(f, k, bad);
+        if (r.consistency && !r.smoother.empty()) throw bad("consistency statistics on a smoothed run");
+      }
       s.runs.push_back(std::move(r));
     } else {
       throw bad("unknown line kind '" + f[0] + "'");

@@ -17,14 +17,20 @@
 //   ...     (one a file scored, sorted by name)
 //   run     <file name> <scenario id> <estimator> <smoother or ""> <reference fingerprint>
 //           then 24 numbers: rmse[6], max_abs[6] (absolute), rmse[6], max_abs[6] (relative),
-//           metrics in the order of pipeline::Metric; "nan" where a metric does not apply
+//           metrics in the order of pipeline::Metric; "nan" where a metric does not apply;
+//           then (version 2) the filter's consistency statistics (pipeline/consistency.h), six
+//           fields: K, m, mean NIS, m_s, mean NIS_s, mean NEES; all six empty for a smoothed run
+//           and for a file without /innovation (--states-only), m_s and NIS_s empty without
+//           /innovation/nis_sensors, NEES empty without /innovation/nees
 //   ...     (one a run, in the order of evaluate_estimates: files sorted, a file's smoothed run
 //           after its filter's)
 // Staleness: the reference fingerprint of each run must equal its reference file's (else an
 // error, as for an estimate of another dataset). While estimate files are in the folder, the score
 // file is used only if it lists exactly them (names, sizes, modification times) and has this
 // version; otherwise the estimates are scored. Without estimate files the score file is used, and
-// one of another version is an error.
+// one of another version is an error. Version 1 (the errors without the consistency fields) is
+// still read: its runs' consistency is then read from the estimate files where they are, and
+// missing from the consistency table where they are not.
 #pragma once
 
 #include <cstddef>
@@ -39,8 +45,9 @@ namespace ridesense::pipeline {
 
 inline constexpr const char* kScoresFileName = "scores.tsv";
 inline constexpr const char* kScoresFormat = "ridesense-scores";
-/// Bump when evaluate_run() computes other numbers: older score files are then stale.
-inline constexpr int kScoresFormatVersion = 1;
+/// Bump when evaluate_run() computes other numbers: older score files are then stale. Version 2
+/// added the consistency fields (version 1 files are still read, see above).
+inline constexpr int kScoresFormatVersion = 2;
 
 /// One estimate file as it was scored.
 struct ScoredFile {
@@ -62,7 +69,8 @@ std::string scores_path(const std::string& estimator_folder);
 /// The estimate files (*.h5) directly in `folder`, sorted by name, with size and time.
 std::vector<ScoredFile> estimate_files_of(const std::string& folder);
 
-/// Scores the estimate files of `folder` with evaluate_estimates (errors as it).
+/// Scores the estimate files of `folder` with evaluate_estimates (errors as it), and reads each
+/// filter run's consistency statistics (read_run_consistency; consistency_known set on every run).
 FolderScores score_folder(const std::string& folder, ReferenceSet& references, const EvaluateOptions& options);
 
 /// The text of a score file of `scores` (the fingerprints from `references`).

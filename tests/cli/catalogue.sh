@@ -861,9 +861,19 @@ mkdir -p sc_e10 && cp -r res/baseline/imu sc_e10/ \
   || fail "setup of E10: evaluate score failed"
 E id=E10 what="score file of another reference dataset (its fingerprint)" file=sc_e10/imu/scores.tsv: place="scored against a reference with fingerprint" value="'0000000000000000'" \
   -- "${EVT[@]}" sc_e10/imu
-mkdir -p sc_e11/imu && printf 'format\tridesense-scores\nversion\t1\nrun\t%s.h5\t%s\timu\n' $ID $ID >sc_e11/imu/scores.tsv
-E id=E11 what="score file: a run line with 4 fields" file=sc_e11/imu/scores.tsv:3: place="4 fields" value="a run line has 30" \
+mkdir -p sc_e11/imu && printf 'format\tridesense-scores\nversion\t2\nrun\t%s.h5\t%s\timu\n' $ID $ID >sc_e11/imu/scores.tsv
+E id=E11 what="score file: a run line with 4 fields" file=sc_e11/imu/scores.tsv:3: place="4 fields" value="a run line of version 2 has 36" \
   -- "${EVT[@]}" sc_e11/imu
+# the consistency fields (version 2: K, m, mean NIS, m_s, mean NIS_s, mean NEES at the line's end)
+mkdir -p sc_e15/imu sc_e16/imu && cp -r res/baseline/imu sc_e15/fresh && "$BIN/evaluate" score sc_e15/fresh --reference ref --remove-estimates >/dev/null \
+  || fail "setup of E15: evaluate score failed"
+awk -F'\t' -v OFS='\t' '$1 == "run" { $(NF-5) = "many" } 1' sc_e15/fresh/scores.tsv > sc_e15/imu/scores.tsv
+awk -F'\t' -v OFS='\t' '$1 == "run" { $(NF-2) = "99" } 1' sc_e15/fresh/scores.tsv > sc_e16/imu/scores.tsv
+rm -r sc_e15/fresh
+E id=E15 what="score file: the consistency field K not a positive integer" file=sc_e15/imu/scores.tsv:5: place="updates K" value="'many' is not a positive integer" \
+  -- "${EVT[@]}" sc_e15/imu
+E id=E16 what="score file: more sensor rows m_s than measurement rows m" file=sc_e16/imu/scores.tsv:5: place="sensor rows m_s = 99" value="expected 1 to 13" \
+  -- "${EVT[@]}" sc_e16/imu
 E id=E12 what="evaluate score: folder missing" file=no_such_folder: place="no such folder" value=- \
   -- "$BIN/evaluate" score no_such_folder --reference ref
 mkdir -p sc_e13

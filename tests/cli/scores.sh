@@ -37,6 +37,7 @@ ekf a/results/noise/imu-0.25 --states-only --imu-noise-scale 0.25
 ekf a/results/noise/deflection-0.5 --states-only --estimator imu+deflection --deflection-noise-scale 0.5
 ekf a/results/noise/deflection-0.25 --states-only --estimator imu+deflection --deflection-noise-scale 0.25
 ekf a/results/tuning/zr_variance-1e-4 --states-only --estimator imu --zr-variance 1e-4
+ekf a/results/tangential/baseline  # full files: its consistency table comes from the score files in b
 cp -a a b
 cp -a a c
 
@@ -57,7 +58,8 @@ grep -q "imu+rts" a/out/runs/table12_rmse_perturbed_symmetric.csv || fail "no sm
 
 # --- b: every sweep folder scored, the estimates removed ---------------------------------
 sweep_folders=(b/results/perturbation/p1 b/results/perturbation/p2 b/results/noise/imu-0.5 b/results/noise/imu-0.25
-               b/results/noise/deflection-0.5/imu+deflection b/results/noise/deflection-0.25 b/results/tuning/zr_variance-1e-4)
+               b/results/noise/deflection-0.5/imu+deflection b/results/noise/deflection-0.25 b/results/tuning/zr_variance-1e-4
+               b/results/tangential/baseline)
 run_capture sc "$BIN/evaluate" score "${sweep_folders[@]}" --reference ref --remove-estimates --jobs 2
 expect_rc 0 "$RC" "evaluate score" sc
 expect_contains "$(cat sc/stdout)" "b/results/perturbation/p1/imu: 3 estimate files (6 runs) scored into b/results/perturbation/p1/imu/scores.tsv, the estimates removed" "score of p1 (filter and smoother)"
@@ -65,7 +67,12 @@ expect_contains "$(cat sc/stdout)" "b/results/perturbation/p1/imu: 3 estimate fi
 [[ $(find b/results/perturbation b/results/noise b/results/tuning -name scores.tsv | wc -l) == 11 ]] \
   || fail "expected 11 score files: $(find b/results -name scores.tsv)"
 [[ $(find b/results/baseline -name '*.h5' | wc -l) == 6 ]] || fail "the baseline must keep its estimates"
+[[ $(find b/results/tangential -name '*.h5' | wc -l) == 0 ]] || fail "estimates left in tangential/baseline"
+grep -q $'^run\tbump[^\t]*\t[^\t]*\timu\t\t[^\t]*\(\t[^\t]*\)\{24\}\t[1-9][0-9]*\t[1-9][0-9]*\t[0-9]' \
+  b/results/tangential/baseline/imu/scores.tsv || fail "no consistency statistics (K, m, mean NIS) in a full folder's score file"
 report b
+[[ $(grep -Ec "^#+ Consistency: mean NIS and NEES per run .*, results/(baseline|tangential/baseline)$" b/out/report.md) == 2 ]] \
+  || fail "expected the consistency tables of the baseline and (from its score files) the tangential reference"
 cmp a/report.md.notiming b/report.md.notiming || fail "report.md differs between estimates and score files: $(diff a/report.md.notiming b/report.md.notiming | head)"
 cmp a/report.json.notiming b/report.json.notiming || fail "report.json differs between estimates and score files"
 diff -r a/out/tables b/out/tables > /dev/null || fail "tables/*.csv differ between estimates and score files"
@@ -101,7 +108,7 @@ out = []
 for line in open(p):
     f = line.rstrip("\n").split("\t")
     if f[0] == "run":
-        f[6:] = ["1e9"] * (len(f) - 6)
+        f[6:30] = ["1e9"] * 24  # the errors (the consistency fields after them stay)
     out.append("\t".join(f))
 open(p, "w").write("\n".join(out) + "\n")
 PY

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -375,6 +376,79 @@ TEST_F(ReportTest, ScoreFilesGiveTheSameReportAsTheEstimatesAndAreNotUsedWhenSta
   for (std::size_t k = 0; k < 3; ++k)
     EXPECT_EQ(runs[k].errors.rmse[int(Metric::kPitch)], estimates[k].errors.rmse[int(Metric::kPitch)]);  // stale: estimates
   fs::remove_all(copy);
+}
+
+TEST_F(ReportTest, ScoreFilesKeepTheFiltersConsistencyStatisticsBitForBit) {
+  // The baseline's full files: the score file keeps what the consistency table reads from them.
+  const fs::path folder = *dir_ / "scored_consistency" / "imu+deflection";
+  fs::remove_all(folder.parent_path());
+  fs::create_directories(folder);
+  for (const auto& e : fs::directory_iterator(*dir_ / "results" / "baseline" / "imu+deflection"))
+    fs::copy_file(e.path(), folder / e.path().filename());
+  ReferenceSet refs((*dir_ / "reference").string());
+  EvaluateOptions eo;
+  eo.jobs = 2;
+  const FolderScores s = score_folder(folder.string(), refs, eo);
+  ASSERT_EQ(s.runs.size(), 3u);
+  auto same = [](const NormalisedErrorMean& a, const NormalisedErrorMean& b) {
+    return a.updates == b.updates && a.expected == b.expected && std::memcmp(&a.mean, &b.mean, sizeof(double)) == 0;
+  };
+  for (const auto& r : s.runs) {
+    ASSERT_TRUE(r.consistency_known);
+    const auto direct = read_run_consistency(r.path);
+    ASSERT_TRUE(direct && r.consistency) << r.path;
+    EXPECT_TRUE(same(r.consistency->nis, direct->nis));
+    ASSERT_TRUE(r.consistency->sensor_nis && r.consistency->nees);  // estimator 2 with truth: both
+    EXPECT_TRUE(same(*r.consistency->sensor_nis, *direct->sensor_nis));
+    EXPECT_TRUE(same(*r.consistency->nees, *direct->nees));
+    EXPECT_GT(r.consistency->nis.updates, 100u);
+    EXPECT_EQ(r.consistency->nis.expected, 17.0) << "estimator 1's 13 rows and the 4 strut lengths";
+  }
+  const std::string text = scores_text(s, refs);
+  io::write_file_atomically(scores_path(folder.string()), text);
+  for (const auto& f : s.files) fs::remove(folder / f.name);  // read back without the estimates
+  const auto back = read_scores(scores_path(folder.string()), folder.string(), refs);
+  ASSERT_TRUE(back);
+  ASSERT_EQ(back->runs.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    ASSERT_TRUE(back->runs[k].consistency_known && back->runs[k].consistency);
+    EXPECT_TRUE(same(back->runs[k].consistency->nis, s.runs[k].consistency->nis));
+    EXPECT_TRUE(same(*back->runs[k].consistency->sensor_nis, *s.runs[k].consistency->sensor_nis));
+    EXPECT_TRUE(same(*back->runs[k].consistency->nees, *s.runs[k].consistency->nees));
+  }
+  // A version-1 file (the errors only: the six consistency fields cut) still reads, without them.
+  std::string v1;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (line == "version\t2") line = "version\t1";
+    if (line.rfind("run\t", 0) == 0)
+      for (int j = 0; j < 6; ++j) line.erase(line.rfind('\t'));
+    v1 += line + "\n";
+  }
+  io::write_file_atomically(scores_path(folder.string()), v1);
+  const auto old = read_scores(scores_path(folder.string()), folder.string(), refs);
+  ASSERT_TRUE(old);
+  ASSERT_EQ(old->runs.size(), 3u);
+  EXPECT_FALSE(old->runs[0].consistency_known);
+  EXPECT_EQ(std::memcmp(&old->runs[0].errors.rmse[0], &s.runs[0].errors.rmse[0], sizeof(double)), 0);
+  // A malformed consistency field is refused, naming the file and line and the field.
+  std::string bad = text;
+  const std::size_t run_at = bad.find("\nrun\t") + 1;
+  const std::size_t line_end = bad.find('\n', run_at);
+  std::string line = bad.substr(run_at, line_end - run_at);
+  std::size_t at = line.size();
+  for (int j = 0; j < 6; ++j) at = line.rfind('\t', at - 1);
+  line.replace(at + 1, line.find('\t', at + 1) - at - 1, "many");  // K
+  bad.replace(run_at, line_end - run_at, line);
+  io::write_file_atomically(scores_path(folder.string()), bad);
+  try {
+    read_scores(scores_path(folder.string()), folder.string(), refs);
+    ADD_FAILURE() << "a malformed K accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(scores_path(folder.string()) + ":"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("updates K 'many' is not a positive integer"), std::string::npos) << e.what();
+  }
+  fs::remove_all(folder.parent_path());
 }
 
 TEST_F(ReportTest, ReferencePartsReadOnlyTheTablesAskedForWithTheSameValues) {

@@ -43,7 +43,15 @@ int main(int argc, char** argv) {
   app.add_option("--p0-rate", options.initial_variance_rate, "initial variance of rates")->capture_default_str();
   app.add_option("--iterations", options.search_iterations, "golden-section iterations")->capture_default_str();
   app.add_option("--decades", options.search_decades, "search eq64 * 10^[-d, d]")->capture_default_str();
-  app.add_flag("--no-optimise", no_optimise, "keep sigma^2(zr_dot) of eq. 64");
+  app.add_flag("--no-optimise", no_optimise, "no searches: keep sigma^2(zr_dot) of eq. 64 (and Q unscaled even with --q-scale)");
+  bool q_scale = false;
+  app.add_flag("--q-scale", q_scale,
+               "ridesense variant: after the sigma^2 search, scale Q by the alpha in [1, 1000] at which the median "
+               "over the calibration runs of the run's mean NEES / 30 is 1; the tuning file records alpha and every "
+               "value tried as process_noise_scale. Not the default: it makes the filter consistent and Tables "
+               "10-11 better, but estimator 2 worse on the perturbed models (docs/estimator.md, \"Consistent Q\")");
+  app.add_option("--scale-iterations", options.scale_iterations, "with --q-scale: bisection steps of log10 alpha in [0, 3]")
+      ->capture_default_str();
   app.add_option("--variant", options.variant,
                  "estimator variant: ridesense (the default: constraint-gradient strut kinematics, "
                  "flat-road test of the contact dummies, road held under an airborne tyre) or paper "
@@ -53,6 +61,7 @@ int main(int argc, char** argv) {
   app.add_option("-j,--jobs", options.jobs, "runs in parallel")->capture_default_str()->check(apps::at_least(1));
   if (const int status = apps::parse_command_line(app, "tuneq", argc, argv); status >= 0) return status;
   options.optimise = !no_optimise;
+  options.scale_process_noise = q_scale && !no_optimise;
   // Bad flags before any file is read.
   std::string bad_flag = options.validate();
   for (std::size_t k = 0; k < calibration.size() && bad_flag.empty(); ++k)
@@ -82,9 +91,12 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("tuneq: wrote %s from %zu calibration runs (%ld state pairs) in %.1f s\n", out_path.c_str(),
                 runs.size(), tuning.process_noise_pairs, wall);
-    for (const auto& e : tuning.estimators)
-      std::printf("  %-15s sigma^2(zr_dot): eq. 64 %.4e -> tuned %.4e m^2/s^2\n", e.name.c_str(),
+    for (const auto& e : tuning.estimators) {
+      std::printf("  %-15s sigma^2(zr_dot): eq. 64 %.4e -> tuned %.4e m^2/s^2", e.name.c_str(),
                   e.contact_rate_variance_eq64, e.contact_rate_variance);
+      if (!e.scale_search.empty()) std::printf("; Q x %.4g (median NEES / 30 = 1)", e.process_noise_scale);
+      std::printf("\n");
+    }
     return 0;
   };
   return apps::run_main("tuneq", command);

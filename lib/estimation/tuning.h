@@ -47,6 +47,11 @@ struct EstimatorTuning {
   double contact_rate_variance_eq64 = 0;   ///< sigma^2(zr_dot) from eq. 64 [m^2/s^2]
   double contact_rate_variance = 0;        ///< after the 1-D search [m^2/s^2]
   std::vector<std::pair<double, double>> search;  ///< (sigma^2, objective [m]) tried
+  /// The factor alpha that process_noise already includes: Q = alpha (eq. 63 with the tuned
+  /// sigma^2), chosen (ridesense variant, pipeline::tune_estimators) so that the median over the
+  /// calibration runs of each run's mean NEES / 30 is 1; 1 = unscaled (the paper's filter).
+  double process_noise_scale = 1.0;
+  std::vector<std::pair<double, double>> scale_search;  ///< (alpha, median NEES / 30) tried
 };
 
 /// Everything tuneq decided, with provenance.

@@ -176,31 +176,49 @@ void read_measurement_noise(const MapReader& estimator, const YAML::Node& node,
   }
 }
 
+/// The `search` list of `block` (the map under `key` of the estimator map `node`): [a > 0, b >= 0]
+/// pairs, `item` naming one in the errors ("[sigma2, objective]").
+std::vector<std::pair<double, double>> read_search_pairs(const MapReader& block, const YAML::Node& node,
+                                                         const std::string& key, const std::string& file,
+                                                         const std::string& expected, const std::string& item) {
+  const YAML::Node search = require_sequence(block, value_of(node, key), "search", expected);
+  const std::string path = block.location("search").path;
+  std::vector<std::pair<double, double>> pairs;
+  for (const YAML::Node& pair : search) {
+    const std::string pair_path = item_path(path, pairs.size());
+    const Location where{file, line_of(pair), pair_path};
+    if (!pair.IsSequence()) where.fail("not a sequence", describe(pair), item);
+    if (pair.size() != 2) where.fail("wrong number of items", describe(pair), item);
+    std::vector<double> values;
+    for (const YAML::Node& value : pair) {
+      const Location value_where{file, line_of(value), item_path(pair_path, values.size())};
+      values.push_back(read_double(value, value_where, values.empty() ? Bound::kPositive : Bound::kNonNegative));
+    }
+    pairs.emplace_back(values[0], values[1]);
+  }
+  return pairs;
+}
+
+/// Q's consistency scale (optional; written by tuneq --q-scale for the ridesense variant):
+/// scale > 0 and the [alpha > 0, median NEES / 30 >= 0] pairs tried.
+void read_process_noise_scale(const MapReader& estimator, const YAML::Node& node, const std::string& file,
+                              EstimatorTuning* t) {
+  const std::string key = "process_noise_scale";
+  if (!estimator.has(key)) return;
+  const MapReader block = estimator.require_map(key, {"scale", "search"});
+  t->process_noise_scale = block.require_positive("scale");
+  t->scale_search = read_search_pairs(block, node, key, file, "a sequence of [alpha > 0, median NEES / 30 >= 0] pairs",
+                                      "[alpha, median NEES / 30]");
+}
+
 void read_contact_rate(const MapReader& estimator, const YAML::Node& node,
                        const std::string& file, EstimatorTuning* t) {
   const std::string key = "contact_rate_variance";
   const MapReader block = estimator.require_map(key, {"eq64", "tuned", "search"});
   t->contact_rate_variance_eq64 = block.require_positive("eq64");
   t->contact_rate_variance = block.require_positive("tuned");
-
-  const std::string expected = "a sequence of [sigma2 > 0 (m^2/s^2), objective >= 0 (m)] pairs";
-  const YAML::Node search = require_sequence(block, value_of(node, key), "search", expected);
-  const std::string path = block.location("search").path;
-  for (const YAML::Node& pair : search) {
-    const std::string pair_path = item_path(path, t->search.size());
-    const Location where{file, line_of(pair), pair_path};
-    if (!pair.IsSequence()) where.fail("not a sequence", describe(pair), "[sigma2, objective]");
-    if (pair.size() != 2) {
-      where.fail("wrong number of items", describe(pair), "[sigma2, objective]");
-    }
-    std::vector<double> values;
-    for (const YAML::Node& item : pair) {
-      const Location item_where{file, line_of(item), item_path(pair_path, values.size())};
-      values.push_back(
-          read_double(item, item_where, values.empty() ? Bound::kPositive : Bound::kNonNegative));
-    }
-    t->search.emplace_back(values[0], values[1]);
-  }
+  t->search = read_search_pairs(block, node, key, file, "a sequence of [sigma2 > 0 (m^2/s^2), objective >= 0 (m)] pairs",
+                                "[sigma2, objective]");
 }
 
 /// Q, written as 30 rows of 30 numbers; `row_lines` gets the line of each row.
@@ -318,7 +336,7 @@ EstimatorTuning read_estimator(const YAML::Node& node, const std::string& file,
                                const std::string& path,
                                const std::vector<EstimatorTuning>& earlier) {
   const MapReader estimator(
-      node, file, path, {"name", "measurement_noise", "contact_rate_variance", "process_noise"});
+      node, file, path, {"name", "measurement_noise", "contact_rate_variance", "process_noise_scale", "process_noise"});
   EstimatorTuning t;
   t.name = estimator.require_string("name");
   for (std::size_t k = 0; k < earlier.size(); ++k) {
@@ -330,6 +348,7 @@ EstimatorTuning read_estimator(const YAML::Node& node, const std::string& file,
   }
   read_measurement_noise(estimator, node, file, &t);
   read_contact_rate(estimator, node, file, &t);
+  read_process_noise_scale(estimator, node, file, &t);
   read_process_noise(estimator, node, file, &t);
   return t;
 }
@@ -374,6 +393,20 @@ std::string estimator_text(const EstimatorTuning& e) {
     t += "      search:\n";
     for (const auto& [variance, objective] : e.search) {
       t += "        - [" + yaml_number(variance) + ", " + yaml_number(objective) + "]\n";
+    }
+  }
+  if (!e.scale_search.empty() || e.process_noise_scale != 1.0) {
+    t += "    # Q's consistency scale alpha (ridesense): the matrix below is alpha x (eq. 63 with the\n";
+    t += "    # tuned sigma^2), alpha the value at which the median over the calibration runs of the\n";
+    t += "    # run's mean NEES / 30 is 1, and every [alpha, median NEES / 30] tried\n";
+    t += "    process_noise_scale:\n";
+    t += "      scale: " + yaml_number(e.process_noise_scale) + "\n";
+    if (e.scale_search.empty()) {
+      t += "      search: []\n";
+    } else {
+      t += "      search:\n";
+      for (const auto& [alpha, ratio] : e.scale_search)
+        t += "        - [" + yaml_number(alpha) + ", " + yaml_number(ratio) + "]\n";
     }
   }
   t += "    # Q (eq. 63), contact-rate block set to the tuned sigma^2; rows and columns in the\n";

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -10,6 +11,7 @@
 
 #include "pipeline/ekf_run.h"
 #include "pipeline/estimation.h"
+#include "pipeline/consistency.h"
 #include "pipeline/generate.h"
 
 namespace ridesense::pipeline {
@@ -44,6 +46,7 @@ std::string TuneOptions::validate() const {
   for (const auto& [flag, v] : variances)
     if (!(v > 0.0) || !std::isfinite(v)) return problem(flag, "a finite number > 0", v);
   if (search_iterations < 1) return problem("--iterations", ">= 1", search_iterations);
+  if (scale_iterations < 1) return problem("--scale-iterations", ">= 1", scale_iterations);
   if (!(search_decades > 0.0) || !std::isfinite(search_decades))
     return problem("--decades", "a finite number > 0", search_decades);
   if (jobs < 1) return problem("--jobs", ">= 1", jobs);
@@ -59,26 +62,33 @@ MeanErrors mean_errors(const reduced::ReducedModel& model, const estimation::Tun
                        const estimation::EstimatorTuning& estimator,
                        const std::vector<io::ReferenceFile>& runs, double gravity, int jobs) {
   std::vector<RunErrors> errors(runs.size());
+  std::vector<double> nees(runs.size(), 0.0);
   std::vector<char> ok(runs.size(), 0);
   const estimation::EkfSettings settings = ekf_settings(model, tuning, estimator, gravity);
   parallel_for(runs.size(), jobs, [&](std::size_t k) {
     const auto ys = measurement_vectors(settings.measurements, runs[k], model);
-    const auto out = estimation::run_filter(model, settings, ys,
-                                            static_cast<long>(runs[k].truth_time.rows) - 1);
+    const estimation::TruthStates truth = truth_states(runs[k]);
+    estimation::FilterOutput out;
+    estimation::run_filter(model, settings, ys, static_cast<long>(runs[k].truth_time.rows) - 1, &out, &truth);
     // A run the filter only got through by restarting (the ridesense variant's divergence
     // recovery) is a failed run for the search, as before the recovery existed.
     if (!out.ok || !out.restart_time.empty()) return;
-    errors[k] = run_errors(out, truth_states(runs[k]));
+    errors[k] = run_errors(out, truth);
+    double sum = 0.0;
+    for (double v : out.nees) sum += v;
+    nees[k] = out.nees.empty() ? 0.0 : sum / static_cast<double>(out.nees.size()) / 30.0;
     ok[k] = 1;
   });
   MeanErrors m;
   int n = 0;
+  std::vector<double> ratios;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     if (!ok[k]) {
       ++m.failed;
       continue;
     }
     ++n;
+    ratios.push_back(nees[k]);
     m.pitch += errors[k].pitch;
     m.roll += errors[k].roll;
     m.suspension_deflection += errors[k].suspension_deflection;
@@ -91,6 +101,7 @@ MeanErrors mean_errors(const reduced::ReducedModel& model, const estimation::Tun
     m.suspension_deflection /= n;
     m.contact_point_height /= n;
     m.loaded_radius /= n;
+    m.nees_ratio_median = median(ratios);
   }
   return m;
 }
@@ -200,6 +211,39 @@ estimation::TuningParameters tune_estimators(const reduced::ReducedModel& model,
       est.contact_rate_variance = estimation::minimise_log_scale(
           objective, eq64 / factor, eq64 * factor, options.search_iterations, &est.search);
       estimation::set_contact_rate_variance(&est.process_noise, est.contact_rate_variance);
+    }
+    if (options.scale_process_noise && options.variant != "paper") {
+      const estimation::StateMat unscaled = est.process_noise;
+      auto nees_at = [&](double alpha) {
+        estimation::EstimatorTuning trial = est;
+        trial.process_noise = alpha * unscaled;
+        const MeanErrors m = mean_errors(model, t, trial, calibration, gravity, options.jobs);
+        // A failed run counts as overconfident: the bisection then looks at larger alpha.
+        const double ratio = m.failed > 0 ? std::numeric_limits<double>::infinity() : m.nees_ratio_median;
+        est.scale_search.emplace_back(alpha, m.failed > 0 ? 1e9 : ratio);
+        if (log) {
+          std::snprintf(buffer, sizeof buffer, "tuneq: %-15s Q x %.4g -> median NEES / 30 = %.4g%s\n", est.name.c_str(),
+                        alpha, m.nees_ratio_median, m.failed ? " (filter failed)" : "");
+          *log << buffer << std::flush;
+        }
+        return ratio;
+      };
+      // Bisection on log10 alpha in [0, 3] for median NEES / 30 = 1 (it falls as Q grows).
+      double alpha = 1.0;
+      if (nees_at(1.0) > 1.0) {
+        double lo = 0.0, hi = 3.0;
+        if (nees_at(1000.0) > 1.0) {
+          lo = hi;  // still overconfident at 1000: take the bound
+        } else {
+          for (int k = 0; k < options.scale_iterations; ++k) {
+            const double mid = 0.5 * (lo + hi);
+            (nees_at(std::pow(10.0, mid)) > 1.0 ? lo : hi) = mid;
+          }
+        }
+        alpha = std::pow(10.0, hi);
+      }
+      est.process_noise_scale = alpha;
+      est.process_noise = alpha * unscaled;
     }
     t.estimators.push_back(est);
   }

@@ -3,7 +3,10 @@
 //      variance of the model, dummy rows from the options;
 //   Q: maximum joint likelihood, eq. 63, over the calibration runs' truth;
 //   sigma^2(zr_dot): eq. 64, then a golden-section search on a log scale for the lowest mean
-//      (loaded-radius + contact-height) RMSE over the calibration runs, per estimator.
+//      (loaded-radius + contact-height) RMSE over the calibration runs, per estimator;
+//   optionally (ridesense variant, tuneq --q-scale): then Q scaled by the alpha that makes the
+//      filter consistent on the calibration runs (median of the runs' mean NEES / 30 = 1;
+//      TuneOptions::scale_process_noise).
 #pragma once
 
 #include <cstddef>
@@ -26,6 +29,16 @@ struct TuneOptions {
   int search_iterations = 10;         ///< golden-section iterations
   double search_decades = 3.0;        ///< search sigma^2 in eq64 * 10^[-d, +d]
   bool optimise = true;               ///< false: keep the eq. 64 value
+  /// Ridesense variant only (the paper's filter is never scaled; tuneq --q-scale): after the
+  /// sigma^2 search, multiply Q by the alpha in [1, 1000] at which the median over the
+  /// calibration runs of the run's mean NEES / 30 is 1 (bisection on log10 alpha,
+  /// scale_iterations steps; alpha = 1 if the filter is not overconfident at 1). Q of eq. 63 is
+  /// the covariance of one step's model error; the errors are correlated from step to step, so
+  /// as white noise it is too small, and the filter overconfident. Off by default: measured on a
+  /// full reproduction it makes both estimators consistent and Tables 10-11 better, but
+  /// estimator 2 worse on the perturbed models (docs/estimator.md, "Consistent Q").
+  bool scale_process_noise = false;
+  int scale_iterations = 8;
   std::string variant = "ridesense";  ///< estimator variant (estimation::filter_variant)
   int jobs = 1;
   /// Empty if valid, else a one-line reason naming the tuneq flag and the value:
@@ -61,6 +74,8 @@ estimation::TuningParameters tune_estimators(const reduced::ReducedModel& model,
 struct MeanErrors {
   double pitch = 0, roll = 0, suspension_deflection = 0, contact_point_height = 0, loaded_radius = 0;
   int failed = 0;  ///< runs where the filter stopped
+  /// Median over the runs (that did not fail) of the run's mean NEES / 30 (FilterOutput::nees).
+  double nees_ratio_median = 0;
 };
 MeanErrors mean_errors(const reduced::ReducedModel& model, const estimation::TuningParameters& tuning,
                        const estimation::EstimatorTuning& estimator,

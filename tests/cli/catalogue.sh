@@ -696,6 +696,9 @@ E id=T13 what="missing file" file=in/no_such_tuning.yaml: place="(document): can
 mk in/t_variant.yaml $T -e 's/^estimator_variant: .*/estimator_variant: kalman/'
 E id=T14 what="unknown estimator variant" file="in/t_variant.yaml:$(line $T '^estimator_variant:'):" place="estimator_variant" value="got kalman" out=out/T14 \
   -- "${EK[@]}" --tuning in/t_variant.yaml --out out/T14
+mk in/t_scale.yaml $T -e '0,/^    process_noise:$/s//    process_noise_scale:\n      scale: 0\n      search: []\n    process_noise:/'
+E id=T15 what="Q's consistency scale zero (process_noise_scale.scale)" file="in/t_scale.yaml:$(line in/t_scale.yaml '^      scale: 0'):" place="estimators[0].process_noise_scale.scale: must be > 0" value="got 0" out=out/T15 \
+  -- "${EK[@]}" --tuning in/t_scale.yaml --out out/T15
 
 # --- 6. paper tables (configs/paper_tables.yaml) ------------------------------------------------
 printf 'table10: [1, 2\n' >in/p_malformed.yaml
@@ -962,6 +965,7 @@ E id=F34 what="fitmodel openloop --jobs 0" file=- place=--jobs value="got 0" out
 E id=F35 what="fitmodel openloop --data: an empty folder" file=empty_folder place="no reference files (*.h5)" value=- out=out/F35 -- "${OL[@]}" --data empty_folder --out out/F35
 TQ=("$BIN/tuneq" --model $M --sensors $S --data ref --no-optimise)
 E id=F36 what="tuneq --calibration-every 0" file=- place=--calibration-every value="got 0" out=out/F36 -- "${TQ[@]}" --out out/F36/t.yaml --calibration-every 0
+E id=F92 what="tuneq --scale-iterations 0" file=- place=--scale-iterations value="got 0" out=out/F92 -- "${TQ[@]}" --out out/F92/t.yaml --scale-iterations 0
 E id=F37 what="tuneq --calibration-offset beyond the runs" file=- place=--calibration-offset value=- out=out/F37 -- "${TQ[@]}" --out out/F37/t.yaml --calibration-offset 5
 E id=F38 what="tuneq --calibration-runs: an id not in the folder" file=ref/nope.h5 place="no such file" value=- out=out/F38 -- "${TQ[@]}" --out out/F38/t.yaml --calibration-runs nope
 E id=F39 what="tuneq --calibration-runs: the same id twice" file=- place=--calibration-runs value=$ID out=out/F39 -- "${TQ[@]}" --out out/F39/t.yaml --calibration-runs $ID $ID

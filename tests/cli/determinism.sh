@@ -75,16 +75,23 @@ same_bytes "$TMP/model_1/samples.csv" "$TMP/model_2/samples.csv" "fitmodel fit, 
 MODEL=$TMP/model_1/reduced.yaml
 
 # --- tuneq --------------------------------------------------------------------------------------
-tune() {  # tune <out> <jobs>
+tune() {  # tune <out> <jobs> [tuneq flags]
   run_capture "$TMP/tune" "$BIN/tuneq" --model "$MODEL" --sensors "$ROOT/configs/sensors.yaml" \
-    --data "$TMP/ref_a" -o "$1" --calibration-every 1 --iterations 4 --jobs "$2"
-  expect_rc 0 "$RC" "tuneq --jobs $2" "$TMP/tune"
+    --data "$TMP/ref_a" -o "$1" --calibration-every 1 --iterations 4 --jobs "$2" "${@:3}"
+  expect_rc 0 "$RC" "tuneq --jobs $2 ${*:3}" "$TMP/tune"
 }
 tune "$TMP/tuning_a.yaml" 1
 tune "$TMP/tuning_b.yaml" 1
 tune "$TMP/tuning_c.yaml" 2
 same_bytes "$TMP/tuning_a.yaml" "$TMP/tuning_b.yaml" "tuneq, two runs with --jobs 1"
 same_bytes "$TMP/tuning_a.yaml" "$TMP/tuning_c.yaml" "tuneq, --jobs 1 vs --jobs 2"
+grep -q process_noise_scale "$TMP/tuning_a.yaml" && fail "tuneq without --q-scale wrote a process_noise_scale"
+# Q's consistency scale (tuneq --q-scale): its bisection, the same bytes with 1 and 2 jobs
+tune "$TMP/tuning_q1.yaml" 1 --q-scale --scale-iterations 3
+grep -q "Q x .*(median NEES / 30 = 1)" "$TMP/tune/stdout" || fail "tuneq --q-scale: no 'Q x' line: $(cat "$TMP/tune/stdout")"
+tune "$TMP/tuning_q2.yaml" 2 --q-scale --scale-iterations 3
+same_bytes "$TMP/tuning_q1.yaml" "$TMP/tuning_q2.yaml" "tuneq --q-scale, --jobs 1 vs --jobs 2"
+[[ $(grep -c "^    process_noise_scale:" "$TMP/tuning_q1.yaml") == 2 ]] || fail "tuneq --q-scale: expected a process_noise_scale per estimator"
 
 # --- ekf-run ------------------------------------------------------------------------------------
 ekf() {  # ekf <out> <jobs>

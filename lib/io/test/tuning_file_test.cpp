@@ -132,6 +132,12 @@ void expect_same_estimator(const EstimatorTuning& e, const EstimatorTuning& a) {
     expect_bits(e.search[i].second, a.search[i].second,
                 name + "search[" + std::to_string(i) + "].1");
   }
+  expect_bits(e.process_noise_scale, a.process_noise_scale, name + "process_noise_scale");
+  ASSERT_EQ(e.scale_search.size(), a.scale_search.size());
+  for (std::size_t i = 0; i < e.scale_search.size(); ++i) {
+    expect_bits(e.scale_search[i].first, a.scale_search[i].first, name + "scale_search[" + std::to_string(i) + "].0");
+    expect_bits(e.scale_search[i].second, a.scale_search[i].second, name + "scale_search[" + std::to_string(i) + "].1");
+  }
   for (int i = 0; i < kStateSize; ++i) {
     for (int j = 0; j < kStateSize; ++j) {
       expect_bits(e.process_noise(i, j), a.process_noise(i, j),
@@ -312,6 +318,44 @@ TEST_F(TuningFileTest, EstimatorVariant) {
   EXPECT_NE(read.text.find("\nestimator_variant: ridesense\n"), std::string::npos);
   expect_bad(with_line_before(good_text_, "calibration_runs:", "estimator_variant: kalman"),
              line_of_text("calibration_runs:"), "estimator_variant", "kalman", "not an allowed value");
+}
+
+TEST_F(TuningFileTest, ProcessNoiseScale) {
+  // Absent (the paper's filter, and files written before it existed): scale 1, nothing tried.
+  EXPECT_EQ(good_text_.find("process_noise_scale"), std::string::npos);
+  const TuningParameters plain = read_tuning_from_string(good_text_, "t.yaml").parameters;
+  EXPECT_EQ(plain.estimators[1].process_noise_scale, 1.0);
+  EXPECT_TRUE(plain.estimators[1].scale_search.empty());
+  TuningParameters parameters = sample_parameters();
+  parameters.variant = "ridesense";
+  parameters.estimators[1].process_noise_scale = 20.5;
+  parameters.estimators[1].scale_search = {{1.0, 8.32}, {1000.0, 0.5119}, {20.5, 0.991}};
+  const std::string file = path("scaled.yaml");
+  write_tuning_file(file, parameters);
+  const TuningFile read = read_tuning_file(file);
+  expect_same_parameters(parameters, read.parameters);
+  const std::size_t second = read.text.find("  - name: \"" + std::string(kImuDeflection) + "\"\n");
+  ASSERT_NE(second, std::string::npos);
+  EXPECT_NE(read.text.find("    process_noise_scale:\n      scale: 20.5\n      search:\n"
+                           "        - [1, 8.32]\n", second),
+            std::string::npos);
+  EXPECT_EQ(read.text.find("process_noise_scale"), read.text.find("process_noise_scale", second))
+      << "only the scaled estimator has the block";
+  // Bad values, named by key path and line.
+  const std::string text = read.text;
+  const int scale_line = line_containing(text, "      scale: ", second);
+  expect_bad(with_value(text, "      scale: ", "0", second), scale_line, "estimators[1].process_noise_scale.scale", "0",
+             "must be > 0");
+  const std::size_t pairs = text.find("      search:\n        - [1, 8.32]", second);
+  ASSERT_NE(pairs, std::string::npos);
+  const int pair_line = line_containing(text, "        - [1, 8.32]", second);
+  expect_bad(with_list_item(text, "        - [1, 8.32]", 0, "-1", pairs), pair_line,
+             "estimators[1].process_noise_scale.search[0][0]", "-1", "must be > 0");
+  expect_bad(with_list_item(text, "        - [1, 8.32]", 1, "-0.5", pairs), pair_line,
+             "estimators[1].process_noise_scale.search[0][1]", "-0.5", "must be >= 0");
+  expect_bad(with_line_before(text, "      search:\n        - [1, 8.32]", "      alpha: 3"),
+             line_containing(text, "      search:\n        - [1, 8.32]"), "estimators[1].process_noise_scale.alpha",
+             "alpha", "unknown key");
 }
 
 TEST_F(TuningFileTest, OverwritesAnExistingFile) {

@@ -378,6 +378,62 @@ TEST_F(ReportTest, ScoreFilesGiveTheSameReportAsTheEstimatesAndAreNotUsedWhenSta
   fs::remove_all(copy);
 }
 
+TEST_F(ReportTest, TuneqScalesQUntilTheCalibrationRunsMedianNeesIsOne) {
+  // tuneq's consistency scale of Q (TuneOptions::scale_process_noise) on the fixture's 3 runs.
+  const auto vehicle = io::load_vehicle(kSource + "/configs/vehicle.yaml");
+  const auto sensors = io::load_sensors(kSource + "/configs/sensors.yaml");
+  ReferenceSet set((*dir_ / "reference").string());
+  std::vector<io::ReferenceFile> refs;
+  for (const auto& id : set.ids()) refs.push_back(io::read_reference_file(reference_path((*dir_ / "reference").string(), id)));
+  const multibody::VehicleModel mb(vehicle.parameters);
+  const reduced::ReducedModel model(reduced::fit_reduced_model(mb).parameters);
+  TuneOptions tune;
+  tune.optimise = false;
+  tune.jobs = 2;
+  EXPECT_FALSE(tune.scale_process_noise) << "off by default (tuneq --q-scale)";
+  tune.scale_process_noise = true;
+  const auto scaled = tune_estimators(model, refs, sensors.parameters, 9.81, tune);
+  tune.scale_process_noise = false;
+  const auto plain = tune_estimators(model, refs, sensors.parameters, 9.81, tune);
+  ASSERT_EQ(scaled.estimators.size(), 2u);
+  for (std::size_t e = 0; e < 2; ++e) {
+    const auto& s = scaled.estimators[e];
+    SCOPED_TRACE(s.name);
+    EXPECT_EQ(plain.estimators[e].process_noise_scale, 1.0);
+    EXPECT_TRUE(plain.estimators[e].scale_search.empty());
+    ASSERT_GE(s.scale_search.size(), 1u);
+    EXPECT_EQ(s.scale_search.front().first, 1.0);  // the unscaled filter first
+    EXPECT_GE(s.process_noise_scale, 1.0);
+    EXPECT_LE(s.process_noise_scale, 1000.0);
+    // Q is alpha times the unscaled Q, entry for entry.
+    const estimation::StateMat expected = s.process_noise_scale * plain.estimators[e].process_noise;
+    EXPECT_EQ(s.process_noise, expected);
+    // At alpha the median NEES / 30 is at most 1, recomputed here; just below the bracket it is above 1.
+    const MeanErrors at = mean_errors(model, scaled, s, refs, 9.81, 2);
+    EXPECT_EQ(at.failed, 0);
+    EXPECT_LE(at.nees_ratio_median, 1.0);
+    if (s.process_noise_scale > 1.0) {
+      double below = 0.0;  // the largest alpha tried under the chosen one
+      for (const auto& [alpha, ratio] : s.scale_search)
+        if (alpha < s.process_noise_scale && alpha > below) {
+          below = alpha;
+          EXPECT_GT(ratio, 1.0) << "alpha " << alpha;
+        }
+      EXPECT_LT(s.process_noise_scale / below, std::pow(10.0, 3.0 / 256.0) * (1.0 + 1e-12))
+          << "8 bisection steps of log10 alpha in [0, 3]";
+      EXPECT_GT(s.scale_search.front().second, 1.0) << "the unscaled filter is overconfident";
+    }
+  }
+  // The paper's filter is never scaled.
+  tune.variant = "paper";
+  tune.scale_process_noise = true;
+  const auto paper = tune_estimators(model, refs, sensors.parameters, 9.81, tune);
+  for (const auto& e : paper.estimators) {
+    EXPECT_EQ(e.process_noise_scale, 1.0);
+    EXPECT_TRUE(e.scale_search.empty());
+  }
+}
+
 TEST_F(ReportTest, ScoreFilesKeepTheFiltersConsistencyStatisticsBitForBit) {
   // The baseline's full files: the score file keeps what the consistency table reads from them.
   const fs::path folder = *dir_ / "scored_consistency" / "imu+deflection";

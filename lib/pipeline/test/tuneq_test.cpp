@@ -20,6 +20,7 @@ TEST(TuneOptionsTest, EachBadValueIsNamedByItsFlagWithTheValue) {
       {[](TuneOptions& o) { o.initial_variance_position = kNan; }, "--p0-position: must be a finite number > 0 (got nan)"},
       {[](TuneOptions& o) { o.initial_variance_rate = kInf; }, "--p0-rate: must be a finite number > 0 (got inf)"},
       {[](TuneOptions& o) { o.search_iterations = 0; }, "--iterations: must be >= 1 (got 0)"},
+      {[](TuneOptions& o) { o.scale_iterations = 0; }, "--scale-iterations: must be >= 1 (got 0)"},
       {[](TuneOptions& o) { o.search_decades = -1; }, "--decades: must be a finite number > 0 (got -1)"},
       {[](TuneOptions& o) { o.jobs = 0; }, "--jobs: must be >= 1 (got 0)"},
   };

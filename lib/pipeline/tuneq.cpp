@@ -9,9 +9,9 @@
 #include <thread>
 #include <utility>
 
+#include "pipeline/consistency.h"
 #include "pipeline/ekf_run.h"
 #include "pipeline/estimation.h"
-#include "pipeline/consistency.h"
 #include "pipeline/generate.h"
 
 namespace ridesense::pipeline {
@@ -60,7 +60,7 @@ std::string TuneOptions::validate() const {
 
 MeanErrors mean_errors(const reduced::ReducedModel& model, const estimation::TuningParameters& tuning,
                        const estimation::EstimatorTuning& estimator,
-                       const std::vector<io::ReferenceFile>& runs, double gravity, int jobs) {
+                       const std::vector<io::ReferenceFile>& runs, double gravity, int jobs, bool with_nees) {
   std::vector<RunErrors> errors(runs.size());
   std::vector<double> nees(runs.size(), 0.0);
   std::vector<char> ok(runs.size(), 0);
@@ -69,14 +69,16 @@ MeanErrors mean_errors(const reduced::ReducedModel& model, const estimation::Tun
     const auto ys = measurement_vectors(settings.measurements, runs[k], model);
     const estimation::TruthStates truth = truth_states(runs[k]);
     estimation::FilterOutput out;
-    estimation::run_filter(model, settings, ys, static_cast<long>(runs[k].truth_time.rows) - 1, &out, &truth);
+    // The NEES (a 30 x 30 Cholesky per update) only where it is asked for: the Q scale's search.
+    estimation::run_filter(model, settings, ys, static_cast<long>(runs[k].truth_time.rows) - 1, &out,
+                           with_nees ? &truth : nullptr);
     // A run the filter only got through by restarting (the ridesense variant's divergence
     // recovery) is a failed run for the search, as before the recovery existed.
     if (!out.ok || !out.restart_time.empty()) return;
     errors[k] = run_errors(out, truth);
     double sum = 0.0;
     for (double v : out.nees) sum += v;
-    nees[k] = out.nees.empty() ? 0.0 : sum / static_cast<double>(out.nees.size()) / 30.0;
+    nees[k] = out.nees.empty() ? 0.0 : sum / static_cast<double>(out.nees.size()) / kNeesExpected;
     ok[k] = 1;
   });
   MeanErrors m;
@@ -101,7 +103,7 @@ MeanErrors mean_errors(const reduced::ReducedModel& model, const estimation::Tun
     m.suspension_deflection /= n;
     m.contact_point_height /= n;
     m.loaded_radius /= n;
-    m.nees_ratio_median = median(ratios);
+    if (with_nees) m.nees_ratio_median = median(ratios);
   }
   return m;
 }
@@ -217,8 +219,9 @@ estimation::TuningParameters tune_estimators(const reduced::ReducedModel& model,
       auto nees_at = [&](double alpha) {
         estimation::EstimatorTuning trial = est;
         trial.process_noise = alpha * unscaled;
-        const MeanErrors m = mean_errors(model, t, trial, calibration, gravity, options.jobs);
-        // A failed run counts as overconfident: the bisection then looks at larger alpha.
+        const MeanErrors m = mean_errors(model, t, trial, calibration, gravity, options.jobs, true);
+        // A failed run counts as overconfident: the bisection then looks at larger alpha (the
+        // tuning file, which takes no infinity, records 1e9 for it).
         const double ratio = m.failed > 0 ? std::numeric_limits<double>::infinity() : m.nees_ratio_median;
         est.scale_search.emplace_back(alpha, m.failed > 0 ? 1e9 : ratio);
         if (log) {
@@ -228,19 +231,19 @@ estimation::TuningParameters tune_estimators(const reduced::ReducedModel& model,
         }
         return ratio;
       };
-      // Bisection on log10 alpha in [0, 3] for median NEES / 30 = 1 (it falls as Q grows).
+      // Bisection on log10 alpha in [0, 3] for median NEES / 30 = 1 (it falls as Q grows); the
+      // bound 1000 if the filter is still overconfident there.
       double alpha = 1.0;
       if (nees_at(1.0) > 1.0) {
-        double lo = 0.0, hi = 3.0;
-        if (nees_at(1000.0) > 1.0) {
-          lo = hi;  // still overconfident at 1000: take the bound
-        } else {
+        alpha = 1000.0;
+        if (nees_at(alpha) <= 1.0) {
+          double lo = 0.0, hi = 3.0;
           for (int k = 0; k < options.scale_iterations; ++k) {
             const double mid = 0.5 * (lo + hi);
             (nees_at(std::pow(10.0, mid)) > 1.0 ? lo : hi) = mid;
           }
+          alpha = std::pow(10.0, hi);
         }
-        alpha = std::pow(10.0, hi);
       }
       est.process_noise_scale = alpha;
       est.process_noise = alpha * unscaled;

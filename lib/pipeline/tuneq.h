@@ -74,11 +74,12 @@ estimation::TuningParameters tune_estimators(const reduced::ReducedModel& model,
 struct MeanErrors {
   double pitch = 0, roll = 0, suspension_deflection = 0, contact_point_height = 0, loaded_radius = 0;
   int failed = 0;  ///< runs where the filter stopped
-  /// Median over the runs (that did not fail) of the run's mean NEES / 30 (FilterOutput::nees).
+  /// With `with_nees`: the median over the runs (that did not fail) of the run's mean NEES / 30
+  /// (FilterOutput::nees); 0 otherwise.
   double nees_ratio_median = 0;
 };
 MeanErrors mean_errors(const reduced::ReducedModel& model, const estimation::TuningParameters& tuning,
                        const estimation::EstimatorTuning& estimator,
-                       const std::vector<io::ReferenceFile>& runs, double gravity, int jobs);
+                       const std::vector<io::ReferenceFile>& runs, double gravity, int jobs, bool with_nees = false);
 
 }  // namespace ridesense::pipeline

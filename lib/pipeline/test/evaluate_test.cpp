@@ -409,7 +409,7 @@ TEST_F(ReportTest, TuneqScalesQUntilTheCalibrationRunsMedianNeesIsOne) {
     const estimation::StateMat expected = s.process_noise_scale * plain.estimators[e].process_noise;
     EXPECT_EQ(s.process_noise, expected);
     // At alpha the median NEES / 30 is at most 1, recomputed here; just below the bracket it is above 1.
-    const MeanErrors at = mean_errors(model, scaled, s, refs, 9.81, 2);
+    const MeanErrors at = mean_errors(model, scaled, s, refs, 9.81, 2, true);
     EXPECT_EQ(at.failed, 0);
     EXPECT_LE(at.nees_ratio_median, 1.0);
     if (s.process_noise_scale > 1.0) {

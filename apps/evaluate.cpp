@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -125,6 +126,18 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   sco->add_flag("--remove-estimates", remove_estimates,
                 "delete the estimate files scored once their score file is written (sweeps: keep the scores only)");
+  std::string score_comfort_vehicle, score_model = "models/reduced.yaml";
+  std::vector<std::string> score_keep;
+  sco->add_option("--comfort-vehicle", score_comfort_vehicle,
+                  "also keep each run's comfort metrics and IRI at the seats of this vehicle file, as the report's "
+                  "comfort section computes them (its --comfort-vehicle for results/baseline, "
+                  "--comfort-random-vehicle for results/random), so that it needs no estimate file either");
+  sco->add_option("--model", score_model, "the reduced model of the comfort metrics (with --comfort-vehicle)")
+      ->capture_default_str();
+  sco->add_option("--keep", score_keep,
+                  "with --remove-estimates: the estimate files of these scenario ids stay (e.g. those the figures "
+                  "plot); comma-separated or repeated, each must be in every folder scored")
+      ->delimiter(',');
   sco->add_option("-j,--jobs", score_jobs, "files read and scored in parallel (threads; default: the machine's cores)")
       ->capture_default_str()
       ->check(apps::at_least(1));
@@ -230,20 +243,70 @@ int main(int argc, char** argv) {
                                           "; give each folder of them, e.g. " + sub + ")");
         folders.insert(folders.end(), subs.begin(), subs.end());
       }
+      if (!score_keep.empty() && !remove_estimates)
+        throw std::invalid_argument("--keep: only with --remove-estimates (without it every estimate file stays)");
+      // The comfort settings, read before any folder is scored.
+      std::optional<reduced::ReducedModel> comfort_model_of_score;
+      pipeline::ComfortScoring comfort_scoring;
+      if (!score_comfort_vehicle.empty()) {
+        const io::LoadedVehicle vehicle = io::load_vehicle(score_comfort_vehicle);
+        if (vehicle.parameters.seats.empty())
+          throw std::invalid_argument("--comfort-vehicle: " + score_comfort_vehicle +
+                                      ": the vehicle file has no seats (add a `seats:` list, docs/configs.md)");
+        comfort_model_of_score.emplace(io::read_reduced_model_file(score_model).parameters);
+        comfort_scoring.model = &*comfort_model_of_score;
+        comfort_scoring.options.seats = vehicle.parameters.seats;
+        comfort_scoring.options.vehicle_name = vehicle.parameters.name;
+        comfort_scoring.options.gravity = vehicle.parameters.gravity;
+        comfort_scoring.fingerprint = pipeline::comfort_settings_fingerprint(score_model, score_comfort_vehicle,
+                                                                            comfort_scoring.options.iri_spacing);
+      }
+      // Every kept id must name an estimate file of every folder (a typo keeps nothing).
+      for (const auto& id : score_keep)
+        for (const auto& folder : folders)
+          if (!std::filesystem::exists(std::filesystem::path(folder) / (id + ".h5")) &&
+              pipeline::scored_file_count(folder) == 0)
+            throw std::invalid_argument("--keep: " + id + ": no estimate file " + id + ".h5 in " + folder);
       for (const auto& folder : folders) {
         const std::string path = pipeline::scores_path(folder);
-        if (pipeline::estimate_files_of(folder).empty() && pipeline::scored_file_count(folder) > 0) {
-          std::cout << "evaluate: " << folder << ": no estimate files; kept " << path << "\n";
-          continue;
+        const std::size_t present = pipeline::estimate_files_of(folder).size();
+        // Estimates removed after scoring (all or all but the kept ones): the score file stays, and
+        // is the only record of the removed runs; it is scored again only with every file there.
+        const std::size_t listed = pipeline::scored_file_count(folder);
+        if (listed > present) {
+          const auto current = pipeline::current_scores(folder, refs);
+          if (present == 0 || current) {
+            if (current && !comfort_scoring.fingerprint.empty() &&
+                current->comfort_settings != comfort_scoring.fingerprint)
+              throw std::invalid_argument(path + ": " + std::to_string(listed - present) + " of the " +
+                                          std::to_string(listed) + " estimate files it lists are gone and it holds no "
+                                          "comfort metrics of these settings; re-run ekf-run on the folder first");
+            std::cout << "evaluate: " << folder << ": " << listed - present << " of the " << listed
+                      << " estimate files it lists are gone; kept " << path << "\n";
+            continue;
+          }
         }
         pipeline::EvaluateOptions eo;
         eo.jobs = score_jobs;
-        const pipeline::FolderScores scores = pipeline::score_folder(folder, refs, eo);
+        const pipeline::FolderScores scores =
+            pipeline::score_folder(folder, refs, eo, comfort_scoring.model ? &comfort_scoring : nullptr);
+        for (const auto& id : score_keep)
+          if (std::none_of(scores.files.begin(), scores.files.end(),
+                           [&](const pipeline::ScoredFile& f) { return f.name == id + ".h5"; }))
+            throw std::invalid_argument("--keep: " + id + ": no estimate file " + id + ".h5 in " + folder);
         io::write_file_atomically(path, pipeline::scores_text(scores, refs), "score file");
+        std::size_t removed = 0;
         if (remove_estimates)
-          for (const auto& f : scores.files) std::filesystem::remove(std::filesystem::path(folder) / f.name);
+          for (const auto& f : scores.files)
+            if (std::find(score_keep.begin(), score_keep.end(), std::filesystem::path(f.name).stem().string()) ==
+                score_keep.end())
+              removed += std::filesystem::remove(std::filesystem::path(folder) / f.name);
         std::cout << "evaluate: " << folder << ": " << scores.files.size() << " estimate files (" << scores.runs.size()
-                  << " runs) scored into " << path << (remove_estimates ? ", the estimates removed" : "") << "\n";
+                  << " runs) scored into " << path;
+        if (remove_estimates && removed == scores.files.size()) std::cout << ", the estimates removed";
+        if (remove_estimates && removed < scores.files.size())
+          std::cout << ", " << removed << " estimate files removed, " << scores.files.size() - removed << " kept (--keep)";
+        std::cout << "\n";
       }
       return 0;
     }

@@ -27,7 +27,9 @@ Stages:
   openloop      fitmodel openloop: Table 6 -> results/openloop
   tuneq         tuneq: Q, R, sigma^2(zr_dot) -> models/tuning.yaml (the default, improved filter)
   tuneq-paper   tuneq --variant paper -> models/tuning_paper.yaml (the paper's filter exactly)
-  ekf-run       both estimators over the 72 runs, with the RTS smoother -> results/baseline/<estimator>/
+  ekf-run       both estimators over the 72 runs, with the RTS smoother -> results/baseline/<estimator>/,
+                kept as score files with the comfort metrics (evaluate score --comfort-vehicle
+                --remove-estimates) but the estimate files of the two runs the figures plot
   ekf-run-paper the same with the paper's filter -> results/paper_estimator/baseline/<estimator>/,
                 kept as score files only (evaluate score --remove-estimates: the errors and the
                 consistency statistics the report reads; re-run ekf-run for the estimates)
@@ -45,7 +47,8 @@ Stages:
                 files, not its estimate files; docs/sweeps.md)
   random-roads  mbsim generate of scenarios/random.yaml (ISO 8608 classes A-D, 4 speeds, 2 seeds,
                 20 s, end-stops on: configs/vehicle_endstops.yaml) -> data/random, both
-                estimators and the RTS smoother -> results/random/<estimator>/ (docs/roads.md)
+                estimators and the RTS smoother -> results/random/<estimator>/ (docs/roads.md),
+                score files with the road and comfort metrics, the estimates of one road kept
   foreign-car   scripts/foreign_car_study.sh: sensor logs of a foreign car (mbsim export-log) of
                 the 72 runs, the perturbed models and the random roads, ekf-run --log, scored
                 against the truth kept apart -> results/foreign/summary.md (docs/logs.md)
@@ -125,33 +128,50 @@ ekf_run() {
   build/apps/ekf-run "$1" --model models/reduced.yaml --tuning "$2" --out "$3" --jobs "${jobs}" --quiet \
     "${filter_force[@]}" "${@:5}" > "$4"
 }
-# scored_ekf_run <reference folder> <tuning> <out> <stdout file>: ekf_run, then each estimator
-# folder of <out> scored into its scores.tsv and its estimate files removed (evaluate score
-# --remove-estimates: the score file is written, synced and renamed first), as the sweeps'
-# --scores-only does. For the folders whose tables (10-11 and consistency) the report reads from
-# the score files alone: the paper's filter, and the tangential reference. Skipped (without
-# --force) while both score files are newer than the tuning, the model, the two tools and every
-# reference file; a stopped run is still listed (ekf-run's FAILED lines) and the others scored.
+# scored_ekf_run <reference folder> <tuning> <out> <stdout file> [ekf-run flags]: ekf_run, then
+# each estimator folder of <out> scored into its scores.tsv and its estimate files removed
+# (evaluate score --remove-estimates: the score file is written, synced and renamed first), as the
+# sweeps' --scores-only does: the report reads everything it needs from the score files. The
+# caller's (local) arrays add to it: score_flags, more evaluate score flags (--comfort-vehicle: the
+# comfort metrics too; --keep <ids>: the estimate files the figures plot stay); keep_ids, those
+# ids; score_inputs, more files the scores depend on (the seats' vehicle file). Skipped (without
+# --force) while both score files are newer than the tuning, the model, the two tools, those
+# inputs and every reference file, and the kept estimate files are there; a stopped run is still
+# listed (ekf-run's FAILED lines) and the others scored.
 scored_ekf_run() {
-  local ref="$1" tuning="$2" out="$3" status=0 e oldest=""
+  local ref="$1" tuning="$2" out="$3" status=0 e oldest="" id
   if ((!${#force[@]})); then
     for e in imu imu+deflection; do
       [[ -f "${out}/${e}/scores.tsv" ]] || { oldest=""; break; }
+      for id in ${keep_ids[@]+"${keep_ids[@]}"}; do
+        [[ -f "${out}/${e}/${id}.h5" ]] || { oldest=""; break 2; }
+      done
       [[ -z "${oldest}" || "${out}/${e}/scores.tsv" -ot "${oldest}" ]] && oldest="${out}/${e}/scores.tsv"
     done
     if [[ -n "${oldest}" && -z "$(find "${tuning}" models/reduced.yaml build/apps/ekf-run build/apps/evaluate \
-          "${ref}" -newer "${oldest}" -print -quit)" ]]; then
+          ${score_inputs[@]+"${score_inputs[@]}"} "${ref}" -newer "${oldest}" -print -quit)" ]]; then
       echo "${out}: its score files are newer than the tuning, the model, the tools and the reference files: skipped"
       return 0
     fi
   fi
   ekf_run "$@" || status=1
   if [[ -d "${out}" ]]; then
-    build/apps/evaluate score "${out}" --reference "${ref}" --remove-estimates --jobs "${jobs}" || status=1
+    build/apps/evaluate score "${out}" --reference "${ref}" --remove-estimates --jobs "${jobs}" \
+      ${score_flags[@]+"${score_flags[@]}"} || status=1
   fi
   return "${status}"
 }
-stage ekf-run ekf_run data/reference models/tuning.yaml results/baseline results/ekf_run_stdout.txt --smoother rts
+# The baseline: Tables 10-11, the consistency table and the comfort section read its score files
+# (with the comfort metrics at the seats of configs/vehicle.yaml); the two runs the figures plot
+# keep their estimate files (with the smoother's states).
+figure_ids=(bump_v10.0_h0.10_l1.00_left pothole_v7.5_h0.05_l1.25_both)
+baseline_ekf_run() {
+  local keep_ids=("${figure_ids[@]}") score_inputs=(configs/vehicle.yaml)
+  local score_flags=(--comfort-vehicle configs/vehicle.yaml --model models/reduced.yaml
+    --keep "$(IFS=,; echo "${figure_ids[*]}")")
+  scored_ekf_run data/reference models/tuning.yaml results/baseline results/ekf_run_stdout.txt --smoother rts
+}
+stage ekf-run baseline_ekf_run
 stage ekf-run-paper scored_ekf_run data/reference models/tuning_paper.yaml results/paper_estimator/baseline \
   results/paper_estimator/ekf_run_stdout.txt
 stage observability bash -c "build/apps/observability --model models/reduced.yaml --data data/reference \
@@ -195,13 +215,18 @@ stage perturbation-paper sweep ./scripts/sweep_perturbation.sh --sets 5 --scores
 stage noise-paper sweep ./scripts/sweep_noise.sh --scores-only --tuning models/tuning_paper.yaml --results results/paper_estimator \
   --jobs "${jobs}"
 # The random-road study (docs/roads.md): 32 ISO 8608 roads of 20 s, with the end-stops on
-# (configs/vehicle_endstops.yaml), both estimators and the smoother; scored in the report's
-# random-road section, which reads the states only (so --states-only: 0.6 GB instead of 1.3 GB).
+# (configs/vehicle_endstops.yaml), both estimators and the smoother; the states only
+# (--states-only: the random-road and comfort sections read nothing else), scored with the road
+# and comfort metrics (seats of configs/vehicle_endstops.yaml) and removed but the run the road
+# figures plot.
+road_id=iso8608_C_v20.0_s1
 random_roads() {
+  local keep_ids=("${road_id}") score_inputs=(configs/vehicle_endstops.yaml)
+  local score_flags=(--comfort-vehicle configs/vehicle_endstops.yaml --model models/reduced.yaml --keep "${road_id}")
   "${mbsim}" generate --vehicle configs/vehicle_endstops.yaml --sensors configs/sensors.yaml \
     --scenarios scenarios/random.yaml --out data/random --jobs "${jobs}" "${force[@]}" \
     && "${mbsim}" summary data/random > results/random_summary.txt \
-    && ekf_run data/random models/tuning.yaml results/random results/random_ekf_run_stdout.txt --smoother rts \
+    && scored_ekf_run data/random models/tuning.yaml results/random results/random_ekf_run_stdout.txt --smoother rts \
       --states-only
 }
 stage random-roads sweep random_roads
@@ -227,7 +252,7 @@ if [[ -x scripts/plot_sensitivity.py || -f scripts/plot_sensitivity.py ]]; then
   /usr/bin/python3 scripts/plot_sensitivity.py results -o results/figures || rs_log "${TAG}" "plot_sensitivity.py failed (figures only)"
 fi
 if [[ -f scripts/plot_estimates.py ]]; then
-  for id in bump_v10.0_h0.10_l1.00_left pothole_v7.5_h0.05_l1.25_both; do
+  for id in "${figure_ids[@]}"; do
     /usr/bin/python3 scripts/plot_estimates.py "data/reference/${id}.h5" "results/baseline/imu/${id}.h5" \
       "results/baseline/imu+deflection/${id}.h5" -o "results/figures/estimates_${id}.png" \
       || rs_log "${TAG}" "plot_estimates.py failed on ${id} (figures only)"
@@ -247,8 +272,7 @@ else
 fi
 rm -rf "${series_dir}"
 # The random-road figures (docs/roads.md): road PSD against the truth, with the ISO 8608 bands, and
-# contact height against time, on the class-C road at 20 m/s.
-road_id=iso8608_C_v20.0_s1
+# contact height against time, on the class-C road at 20 m/s (road_id, kept by random_roads).
 if [[ -f "data/random/${road_id}.h5" && -f "results/random/imu+deflection/${road_id}.h5" ]]; then
   /usr/bin/python3 scripts/plot_road_psd.py "data/random/${road_id}.h5" "results/random/imu/${road_id}.h5" \
     "results/random/imu+deflection/${road_id}.h5" -o "results/figures/road_psd_${road_id}.png" \

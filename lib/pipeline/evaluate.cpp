@@ -183,6 +183,27 @@ const ReferenceSet::Run& ReferenceSet::get(const std::string& id) {
   return *runs_.emplace(id, std::move(run)).first->second;
 }
 
+const ReferenceSet::Header& ReferenceSet::header(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = headers_.find(id);
+  if (it != headers_.end()) return *it->second;
+  auto h = std::make_unique<Header>();
+  if (const auto run = runs_.find(id); run != runs_.end()) {
+    h->path = run->second->path;
+    h->fingerprint = run->second->fingerprint;
+    h->scenario = run->second->scenario;
+  } else {
+    h->path = reference_path(folder_, id);
+    io::ReferenceParts attributes;  // the root attributes: no table
+    attributes.config = attributes.all_truth = attributes.ride_truth = attributes.chassis_rates =
+        attributes.sensors = false;
+    const io::ReferenceFile ref = io::read_reference_file(h->path, attributes);
+    h->fingerprint = ref.fingerprint;
+    h->scenario = ref.scenario;
+  }
+  return *headers_.emplace(id, std::move(h)).first->second;
+}
+
 EvaluatedRun evaluate_run(const std::string& path, const std::string& id, const std::string& estimator,
                           const RideSignals& estimate, const vehicle::Scenario& scenario, const RideSignals& truth) {
   EvaluatedRun run;

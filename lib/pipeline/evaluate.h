@@ -112,6 +112,13 @@ class ReferenceSet {
   };
   /// The reference run `id`, read on first use. Throws io::Hdf5Error (unreadable or missing file).
   const Run& get(const std::string& id);
+  /// The root attributes of run `id` only (no table), read on first use: what a score file's
+  /// lines need (pipeline/run_scores.h). The same path, fingerprint and scenario as get(id).
+  struct Header {
+    std::string path, fingerprint;
+    vehicle::Scenario scenario;
+  };
+  const Header& header(const std::string& id);
   const std::string& folder() const { return folder_; }
   /// The scenario ids of the folder's reference files (*.h5 stems), sorted.
   std::vector<std::string> ids() const;
@@ -120,6 +127,7 @@ class ReferenceSet {
   std::string folder_;
   std::mutex mutex_;
   std::map<std::string, std::unique_ptr<Run>> runs_;
+  std::map<std::string, std::unique_ptr<Header>> headers_;
 };
 
 struct EvaluateOptions {

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <iterator>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
@@ -306,7 +307,6 @@ ReportSection comfort_section(const ReportOptions& o, std::ostream* log) {
     }
     const io::LoadedVehicle vehicle = io::load_vehicle(p.vehicle);
     ComfortOptions c;
-    c.estimate_files = estimate_files_in(p.estimates.string());
     c.reference_dir = p.reference;
     c.seats = vehicle.parameters.seats;
     c.vehicle_name = vehicle.parameters.name;
@@ -316,8 +316,33 @@ ReportSection comfort_section(const ReportOptions& o, std::ostream* log) {
       notes += "- " + p.what + ": not run (" + p.vehicle + " has no seats)\n";
       continue;
     }
-    if (log) *log << "comfort: " << c.estimate_files.size() << " estimate files in " << p.estimates.string() << "\n";
-    const std::vector<ComfortRun> runs = evaluate_comfort(model, c);
+    // Each estimator folder's runs from its score file where it holds them for these settings
+    // (evaluate score --comfort-vehicle, pipeline/run_scores.h), else from its estimate files: the
+    // same numbers in the same order.
+    const std::string settings = comfort_settings_fingerprint(o.model_path, p.vehicle, c.iri_spacing);
+    const std::vector<EstimateGroup> folders = estimate_groups(p.estimates.string());
+    if (folders.empty()) estimate_files_in(p.estimates.string());  // its error: no estimate files
+    std::vector<std::vector<ComfortRun>> part_runs(folders.size());
+    std::map<std::string, std::size_t> part_of_file;  // the files evaluated here (one call: the truth once)
+    {
+      ReferenceSet headers(p.reference);
+      for (std::size_t k = 0; k < folders.size(); ++k) {
+        std::optional<std::vector<ComfortRun>> stored;
+        if (!folders[k].folder.empty()) stored = stored_comfort(folders[k].folder, headers, settings);
+        if (stored) {
+          part_runs[k] = std::move(*stored);
+          continue;
+        }
+        for (const std::string& f : folders[k].files) c.estimate_files.push_back(f), part_of_file[f] = k;
+      }
+    }
+    const std::size_t computed = c.estimate_files.size();
+    if (computed)
+      for (ComfortRun& r : evaluate_comfort(model, c)) part_runs[part_of_file.at(r.path)].push_back(std::move(r));
+    std::vector<ComfortRun> runs;
+    for (auto& part : part_runs)
+      for (ComfortRun& r : part) runs.push_back(std::move(r));
+    if (log) *log << "comfort: " << computed << " estimate files in " << p.estimates.string() << " evaluated\n";
     evaluation::Table groups = comfort_group_table(runs, p.group_by, p.iri_classes);
     ReportTable t = rendered(groups, comfort_run_table(runs).csv());
     t.key = p.key;

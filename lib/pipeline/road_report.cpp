@@ -15,6 +15,7 @@
 #include "math/spectral.h"
 #include "pipeline/generate.h"
 #include "pipeline/parallel_for.h"
+#include "pipeline/run_scores.h"
 
 namespace ridesense::pipeline {
 namespace {
@@ -420,8 +421,27 @@ ReportSection random_road_section(const fs::path& results_dir, const std::string
     section.missing = "not run: no reference folder " + reference_dir;
     return section;
   }
-  const std::vector<std::string> files = estimate_files_in(results_dir.string());
-  if (log) *log << "random roads: " << files.size() << " estimate files in " << results_dir.string() << "\n";
+  // Each estimator folder's scores from its score file where it holds them (pipeline/run_scores.h:
+  // evaluate score keeps them, so that the estimates can go), else from its estimate files.
+  const std::vector<EstimateGroup> parts = estimate_groups(results_dir.string());
+  std::vector<std::vector<RoadRunScore>> part_scores(parts.size());
+  std::vector<std::string> files;        // the estimate files scored here
+  std::vector<std::size_t> part_of_file;  // the part of each
+  {
+    ReferenceSet headers(reference_dir);
+    for (std::size_t p = 0; p < parts.size(); ++p) {
+      if (!parts[p].folder.empty())
+        if (auto stored = stored_road_scores(parts[p].folder, headers)) {
+          part_scores[p] = std::move(*stored);
+          continue;
+        }
+      for (const std::string& f : parts[p].files) files.push_back(f), part_of_file.push_back(p);
+    }
+  }
+  if (files.empty() && parts.empty()) estimate_files_in(results_dir.string());  // its error: no estimate files
+  if (log)
+    *log << "random roads: " << files.size() << " estimate files in " << results_dir.string() << " scored, "
+         << parts.size() << " folders\n";
   // The files grouped by their reference run (the name's stem, <estimator>/<id>.h5), each group
   // scored by one thread against its own reference set, released after it: `jobs` reference runs
   // (2.6 MB each at 20 s) are held at a time, not all of them. The error thrown is that of the
@@ -444,9 +464,11 @@ ReportSection random_road_section(const fs::path& results_dir, const std::string
   });
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
+  for (std::size_t k = 0; k < files.size(); ++k)
+    for (auto& score : slots[k]) part_scores[part_of_file[k]].push_back(std::move(score));
   std::vector<RoadRunScore> scores;
-  for (auto& slot : slots)
-    for (auto& score : slot) scores.push_back(std::move(score));
+  for (auto& part : part_scores)
+    for (auto& score : part) scores.push_back(std::move(score));
   if (report) report->runs[results_dir.string()] = scores.size();
   if (scores.empty()) {
     section.missing = "not run: no estimate of an iso8608 run in " + results_dir.string();

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/config_loader.h"
 #include "pipeline/parallel_for.h"
 
 namespace ridesense::pipeline {
@@ -104,7 +105,39 @@ std::optional<RunConsistency> parse_consistency(const std::vector<std::string>& 
   return c;
 }
 
+/// The road numbers of a road line after its file and estimator, in the file's order.
+std::array<double*, 9> road_numbers(RoadRunScore& r) {
+  return {&r.contact_rmse, &r.contact_nrmse, &r.band_lo, &r.band_hi, &r.band_nrmse,
+          &r.target_share, &r.target_nrmse, &r.true_gd_n0, &r.estimated_gd_n0};
+}
+constexpr std::size_t kRoadFixedFields = 3 + 9 + 2 + 1;  // kind, file, estimator; numbers; classes; bins
+
+std::array<double*, 4> seat_numbers(SeatMetrics& m) { return {&m.a_wz, &m.vdv_z, &m.mtvv_z, &m.a_v}; }
+
+/// A field of a line that must not hold the file's separators.
+const std::string& plain_field(const std::string& text, const char* what) {
+  if (text.empty() || text.find_first_of("\t\n\r") != std::string::npos)
+    throw std::invalid_argument(std::string(what) + " '" + text + "' is empty or holds a tab or a line break: not kept in a score file");
+  return text;
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot read the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 }  // namespace
+
+std::string comfort_settings_fingerprint(const std::string& model_path, const std::string& vehicle_path,
+                                         double iri_spacing) {
+  char spacing[40];
+  std::snprintf(spacing, sizeof spacing, "%.17g", iri_spacing);
+  return io::config_hash("model " + io::config_hash(file_bytes(model_path)) + "\nvehicle " +
+                         io::config_hash(file_bytes(vehicle_path)) + "\niri_spacing " + spacing + "\n");
+}
 
 std::string scores_path(const std::string& estimator_folder) {
   return (fs::path(estimator_folder) / kScoresFileName).string();
@@ -127,7 +160,8 @@ std::vector<ScoredFile> estimate_files_of(const std::string& folder) {
   return files;
 }
 
-FolderScores score_folder(const std::string& folder, ReferenceSet& references, const EvaluateOptions& options) {
+FolderScores score_folder(const std::string& folder, ReferenceSet& references, const EvaluateOptions& options,
+                          const ComfortScoring* comfort) {
   FolderScores s;
   s.files = estimate_files_of(folder);
   std::vector<std::string> paths;
@@ -140,6 +174,25 @@ FolderScores score_folder(const std::string& folder, ReferenceSet& references, c
     if (r.smoother.empty()) r.consistency = read_run_consistency(r.path);
     r.consistency_known = true;
   });
+  // The random-road section's scores of the runs of ISO 8608 roads (their files read again).
+  std::vector<std::string> road_files;
+  for (const EvaluatedRun& r : s.runs)
+    if (r.smoother.empty() && r.scenario.road == vehicle::RoadKind::kIso8608) road_files.push_back(r.path);
+  if (!road_files.empty()) s.roads = score_road_runs(road_files, references, options);
+  s.roads_known = true;
+  if (comfort) {
+    if (!comfort->model) throw std::logic_error("score_folder: comfort scoring without a model");
+    ComfortOptions c = comfort->options;
+    c.estimate_files = paths;
+    c.reference_dir = references.folder();
+    c.jobs = options.jobs;
+    c.keep_series = false;
+    s.comfort = evaluate_comfort(*comfort->model, c);
+    s.comfort_settings = plain_field(comfort->fingerprint, "comfort settings fingerprint");
+    if (s.comfort.size() != s.runs.size())
+      throw std::logic_error(folder + ": " + std::to_string(s.comfort.size()) + " comfort runs for " +
+                             std::to_string(s.runs.size()) + " runs");
+  }
   return s;
 }
 
@@ -147,19 +200,91 @@ bool is_estimator_folder(const std::string& folder) {
   return fs::is_directory(folder) && (fs::exists(scores_path(folder)) || !estimate_files_of(folder).empty());
 }
 
-FolderScores evaluate_estimator_folder(const std::string& folder, ReferenceSet& references, const EvaluateOptions& options) {
+std::optional<FolderScores> current_scores(const std::string& folder, ReferenceSet& references,
+                                           bool check_fingerprint) {
   const std::string path = scores_path(folder);
-  if (fs::exists(path)) {
-    const std::vector<ScoredFile> present = estimate_files_of(folder);
-    std::optional<FolderScores> scored = read_scores(path, folder, references, options.check_fingerprint);
-    if (scored && (present.empty() || scored->files == present)) return std::move(*scored);
-    if (!scored && present.empty())
+  if (!fs::exists(path)) return std::nullopt;
+  const std::vector<ScoredFile> present = estimate_files_of(folder);
+  std::optional<FolderScores> scored = read_scores(path, folder, references, check_fingerprint);
+  if (!scored) {
+    if (present.empty())
       throw std::invalid_argument(path + ": a score file of another version (this evaluate writes " +
                                   std::to_string(kScoresFormatVersion) + ") and no estimate files to score again; "
                                   "re-run the sweep's job");
-    // Stale (the estimates there are not those scored) or of another version: the estimates count.
+    return std::nullopt;  // of another version: the estimates count
   }
+  // Every estimate file there must be one scored, as it was scored; the others were removed.
+  const auto by_name = [](const ScoredFile& a, const ScoredFile& b) { return a.name < b.name; };
+  for (const ScoredFile& f : present) {
+    const auto it = std::lower_bound(scored->files.begin(), scored->files.end(), f, by_name);
+    if (it == scored->files.end() || !(*it == f))
+      return std::nullopt;  // stale: the estimates count
+  }
+  return scored;
+}
+
+FolderScores evaluate_estimator_folder(const std::string& folder, ReferenceSet& references, const EvaluateOptions& options) {
+  if (std::optional<FolderScores> scored = current_scores(folder, references, options.check_fingerprint))
+    return std::move(*scored);
   return score_folder(folder, references, options);
+}
+
+namespace {
+
+/// The paths of the estimate files of `folder` (sorted), and the error for metrics that a score
+/// file of `folder` lacks while files it lists are gone.
+std::vector<std::string> present_paths(const std::string& folder) {
+  std::vector<std::string> paths;
+  for (const ScoredFile& f : estimate_files_of(folder)) paths.push_back((fs::path(folder) / f.name).string());
+  return paths;
+}
+
+void require_all_present(const std::optional<FolderScores>& scored, const std::string& folder, std::size_t present,
+                         const std::string& what, const std::string& how) {
+  if (!scored || scored->files.size() <= present) return;
+  throw std::invalid_argument(scores_path(folder) + ": " + std::to_string(scored->files.size() - present) + " of the " +
+                              std::to_string(scored->files.size()) + " estimate files it lists are gone and it holds no " +
+                              what + " (version " + std::to_string(scored->version) + "): " + how);
+}
+
+}  // namespace
+
+std::vector<EstimateGroup> estimate_groups(const std::string& dir) {
+  std::vector<fs::path> entries;
+  for (const auto& e : fs::directory_iterator(dir)) entries.push_back(e.path());
+  std::sort(entries.begin(), entries.end());
+  std::vector<EstimateGroup> groups;
+  for (const auto& p : entries) {
+    if (fs::is_directory(p)) {
+      EstimateGroup g{p.string(), present_paths(p.string())};
+      if (!g.files.empty() || fs::exists(scores_path(g.folder))) groups.push_back(std::move(g));
+    } else if (p.extension() == ".h5") {
+      groups.push_back(EstimateGroup{"", {p.string()}});
+    }
+  }
+  return groups;
+}
+
+std::optional<std::vector<RoadRunScore>> stored_road_scores(const std::string& folder, ReferenceSet& references) {
+  std::optional<FolderScores> scored = current_scores(folder, references);
+  if (scored && scored->roads_known) return std::move(scored->roads);
+  require_all_present(scored, folder, estimate_files_of(folder).size(), "road metrics",
+                      "re-run ekf-run on the folder's reference runs, then evaluate score");
+  return std::nullopt;
+}
+
+std::optional<std::vector<ComfortRun>> stored_comfort(const std::string& folder, ReferenceSet& references,
+                                                      const std::string& fingerprint) {
+  std::optional<FolderScores> scored = current_scores(folder, references);
+  if (scored && !fingerprint.empty() && scored->comfort_settings == fingerprint) return std::move(scored->comfort);
+  require_all_present(scored, folder, estimate_files_of(folder).size(),
+                      scored && !scored->comfort_settings.empty()
+                          ? "comfort metrics of this model, seats' vehicle file and IRI spacing (its comfort-settings " +
+                                scored->comfort_settings + ", these are " + fingerprint + ")"
+                          : std::string("comfort metrics"),
+                      "re-run ekf-run on the folder's reference runs, then evaluate score --comfort-vehicle <file> "
+                      "--model <file>");
+  return std::nullopt;
 }
 
 std::vector<EvaluatedRun> evaluate_estimates_or_scores(const std::vector<std::string>& inputs, ReferenceSet& references,
@@ -219,6 +344,34 @@ std::string scores_text(const FolderScores& scores, ReferenceSet& references) {
     append_consistency(r.consistency, &out);
     out += "\n";
   }
+  if (!scores.roads_known) throw std::logic_error("scores_text: road scores not known (score_folder sets them)");
+  for (RoadRunScore r : scores.roads) {
+    out += "road\t" + fs::path(r.path).filename().string() + "\t" + r.estimator;
+    for (double* v : road_numbers(r)) append_number(*v, &out);
+    out += std::string("\t") + r.true_class + "\t" + r.estimated_class + "\t" + std::to_string(r.frequency.size());
+    if (r.psd_true.size() != r.frequency.size() || r.psd_estimate.size() != r.frequency.size() ||
+        r.coherence.size() != r.frequency.size())
+      throw std::logic_error(r.path + ": road spectra of different lengths");
+    for (const std::vector<double>* series : {&r.frequency, &r.psd_true, &r.psd_estimate, &r.coherence})
+      for (double v : *series) append_number(v, &out);
+    out += "\n";
+  }
+  if (!scores.comfort_settings.empty()) {
+    out += "comfort-settings\t" + scores.comfort_settings + "\n";
+    for (ComfortRun r : scores.comfort) {
+      if (!r.has_truth || r.truth.size() != r.seats.size() || r.estimate.size() != r.seats.size())
+        throw std::logic_error(r.path + ": a comfort run without its truth in a score file");
+      out += "comfort\t" + fs::path(r.path).filename().string() + "\t" + r.estimator + "\t" +
+             std::to_string(r.seats.size());
+      for (std::size_t k = 0; k < r.seats.size(); ++k) {
+        out += "\t" + plain_field(r.seats[k], "seat name");
+        for (double* v : seat_numbers(r.truth[k])) append_number(*v, &out);
+        for (double* v : seat_numbers(r.estimate[k])) append_number(*v, &out);
+      }
+      for (double v : {r.iri_truth[0], r.iri_truth[1], r.iri_estimate[0], r.iri_estimate[1]}) append_number(v, &out);
+      out += "\n";
+    }
+  }
   return out;
 }
 
@@ -248,11 +401,15 @@ std::optional<FolderScores> read_scores(const std::string& path, const std::stri
       if (f.size() != 2) throw bad("expected 'version<TAB><n>'");
       version_seen = true;
       if (f[1] == "1")
-        version = 1;  // the errors only (still read: their numbers are those of version 2)
+        version = 1;  // the errors only (still read: their numbers are those of version 3)
+      else if (f[1] == "2")
+        version = 2;  // no road and comfort lines
       else if (f[1] == std::to_string(kScoresFormatVersion))
         version = kScoresFormatVersion;
       else
         return std::nullopt;
+      s.version = version;
+      s.roads_known = version >= 3;
     } else if (!version_seen) {
       throw bad("expected the version line second");
     } else if (f[0] == "file") {
@@ -271,7 +428,7 @@ std::optional<FolderScores> read_scores(const std::string& path, const std::stri
       if (f.size() != fields)
         throw bad(std::to_string(f.size()) + " fields, a run line of version " + std::to_string(version) + " has " +
                   std::to_string(fields));
-      const ReferenceSet::Run& ref = references.get(f[2]);
+      const ReferenceSet::Header& ref = references.header(f[2]);
       if (check_fingerprint && f[5] != ref.fingerprint)
         throw bad("scored against a reference with fingerprint '" + f[5] + "', but " + ref.path + " has '" +
                   ref.fingerprint + "', another dataset");
@@ -295,11 +452,87 @@ std::optional<FolderScores> read_scores(const std::string& path, const std::stri
         if (r.consistency && !r.smoother.empty()) throw bad("consistency statistics on a smoothed run");
       }
       s.runs.push_back(std::move(r));
+    } else if (version >= 3 && (f[0] == "road" || f[0] == "comfort")) {
+      if (f.size() < 4) throw bad("a " + f[0] + " line of " + std::to_string(f.size()) + " fields");
+      const EvaluatedRun* run = nullptr;  // the run line of this file and estimator
+      for (const EvaluatedRun& r : s.runs)
+        if (fs::path(r.path).filename() == f[1] && r.estimator == f[2]) run = &r;
+      if (!run) throw bad("no run line of file '" + f[1] + "' and estimator '" + f[2] + "' before it");
+      auto number = [&](std::size_t j) {
+        char* end = nullptr;
+        const double v = std::strtod(f[j].c_str(), &end);
+        if (f[j].empty() || *end) throw bad("'" + f[j] + "' is not a number");
+        return v;
+      };
+      auto count = [&](std::size_t j, const char* what) {
+        char* end = nullptr;
+        errno = 0;
+        const unsigned long long v = std::strtoull(f[j].c_str(), &end, 10);
+        if (f[j].empty() || *end || errno || f[j][0] == '-' || v > 1000000)
+          throw bad(std::string(what) + " '" + f[j] + "' is not a count");
+        return static_cast<std::size_t>(v);
+      };
+      if (f[0] == "road") {
+        if (f.size() < kRoadFixedFields) throw bad("a road line of " + std::to_string(f.size()) + " fields");
+        RoadRunScore r;
+        r.id = run->id;
+        r.estimator = run->estimator;
+        r.path = run->path;
+        r.scenario = run->scenario;
+        r.errors = run->errors;
+        std::size_t k = 3;
+        for (double* v : road_numbers(r)) *v = number(k++);
+        for (char* c : {&r.true_class, &r.estimated_class}) {
+          if (f[k].size() != 1) throw bad("class '" + f[k] + "' is not one letter");
+          *c = f[k++][0];
+        }
+        const std::size_t bins = count(k++, "bins");
+        if (f.size() != kRoadFixedFields + 4 * bins)
+          throw bad(std::to_string(f.size()) + " fields, a road line of " + std::to_string(bins) + " bins has " +
+                    std::to_string(kRoadFixedFields + 4 * bins));
+        for (std::vector<double>* series : {&r.frequency, &r.psd_true, &r.psd_estimate, &r.coherence}) {
+          series->resize(bins);
+          for (double& v : *series) v = number(k++);
+        }
+        s.roads.push_back(std::move(r));
+      } else {
+        if (s.comfort_settings.empty()) throw bad("a comfort line before the comfort-settings line");
+        const std::size_t seats = count(3, "seats");
+        const std::size_t fields = 4 + 9 * seats + 4;
+        if (seats == 0 || f.size() != fields)
+          throw bad(std::to_string(f.size()) + " fields, a comfort line of " + f[3] + " seats has " +
+                    std::to_string(fields) + " (at least one seat)");
+        ComfortRun r;
+        r.id = run->id;
+        r.estimator = run->estimator;
+        r.path = run->path;
+        r.scenario = run->scenario;
+        r.has_truth = true;
+        std::size_t k = 4;
+        for (std::size_t j = 0; j < seats; ++j) {
+          if (f[k].empty()) throw bad("an empty seat name");
+          r.seats.push_back(f[k++]);
+          SeatMetrics t, e;
+          for (double* v : seat_numbers(t)) *v = number(k++);
+          for (double* v : seat_numbers(e)) *v = number(k++);
+          r.truth.push_back(t);
+          r.estimate.push_back(e);
+        }
+        for (double* v : {&r.iri_truth[0], &r.iri_truth[1], &r.iri_estimate[0], &r.iri_estimate[1]}) *v = number(k++);
+        s.comfort.push_back(std::move(r));
+      }
+    } else if (version >= 3 && f[0] == "comfort-settings") {
+      if (f.size() != 2 || f[1].empty()) throw bad("expected 'comfort-settings<TAB><fingerprint>'");
+      if (!s.comfort_settings.empty()) throw bad("a second comfort-settings line");
+      s.comfort_settings = f[1];
     } else {
       throw bad("unknown line kind '" + f[0] + "'");
     }
   }
   if (!version_seen) throw bad("no format and version lines");
+  if (!s.comfort_settings.empty() && s.comfort.size() != s.runs.size())
+    throw bad(std::to_string(s.comfort.size()) + " comfort lines for " + std::to_string(s.runs.size()) +
+              " runs (one a run)");
   return s;
 }
 

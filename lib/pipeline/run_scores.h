@@ -24,13 +24,28 @@
 //           /innovation/nis_sensors, NEES empty without /innovation/nees
 //   ...     (one a run, in the order of evaluate_estimates: files sorted, a file's smoothed run
 //           after its filter's)
+//   (version 3) for each run of an ISO 8608 road (scenario road iso8608), in the same order, what
+//   the report's random-road section reads (pipeline/road_report.h, RoadRunScore):
+//   road    <file name> <estimator> contact_rmse contact_nrmse band_lo band_hi band_nrmse
+//           target_share target_nrmse true_gd_n0 estimated_gd_n0 <true class> <estimated class>
+//           <bins> then frequency[bins], psd_true[bins], psd_estimate[bins], coherence[bins]
+//           (its errors are the run line's)
+//   (version 3, only when scored with comfort settings: evaluate score --comfort-vehicle) what
+//   the report's comfort section reads (pipeline/comfort_eval.h, ComfortRun):
+//   comfort-settings <fingerprint of the model file, the seats' vehicle file and the IRI spacing>
+//   comfort <file name> <estimator> <seats n> then per seat: name, truth a_wz vdv_z mtvv_z a_v,
+//           estimate a_wz vdv_z mtvv_z a_v; then IRI truth left right, estimate left right
+//           (one a run, in the order of the run lines)
 // Staleness: the reference fingerprint of each run must equal its reference file's (else an
-// error, as for an estimate of another dataset). While estimate files are in the folder, the score
-// file is used only if it lists exactly them (names, sizes, modification times) and has this
-// version; otherwise the estimates are scored. Without estimate files the score file is used, and
-// one of another version is an error. Version 1 (the errors without the consistency fields) is
-// still read: its runs' consistency is then read from the estimate files where they are, and
-// missing from the consistency table where they are not.
+// error, as for an estimate of another dataset). The score file is used if every estimate file in
+// the folder is one it lists (name, size, modification time): the files it lists and the folder
+// lacks were removed after scoring (--remove-estimates, --keep). Otherwise (a file it does not
+// list, or one changed since) the estimates are scored. Without estimate files the score file is
+// used, and one of another version is an error. Versions 1 (the errors without the consistency
+// fields) and 2 (no road and comfort lines) are still read: a version-1 file's runs' consistency
+// is then read from the estimate files where they are, and missing from the consistency table
+// where they are not; road and comfort metrics of a version 1-2 file are computed from the
+// estimate files, and an error if some are gone.
 #pragma once
 
 #include <cstddef>
@@ -39,15 +54,19 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/comfort_eval.h"
 #include "pipeline/evaluate.h"
+#include "pipeline/road_report.h"
+#include "reduced/reduced_model.h"
 
 namespace ridesense::pipeline {
 
 inline constexpr const char* kScoresFileName = "scores.tsv";
 inline constexpr const char* kScoresFormat = "ridesense-scores";
 /// Bump when evaluate_run() computes other numbers: older score files are then stale. Version 2
-/// added the consistency fields (version 1 files are still read, see above).
-inline constexpr int kScoresFormatVersion = 2;
+/// added the consistency fields, version 3 the road and comfort lines (versions 1 and 2 are still
+/// read, see above).
+inline constexpr int kScoresFormatVersion = 3;
 
 /// One estimate file as it was scored.
 struct ScoredFile {
@@ -59,9 +78,33 @@ struct ScoredFile {
 
 /// The scores of one estimator folder.
 struct FolderScores {
+  int version = kScoresFormatVersion;  ///< of the file read (score_folder: this one)
   std::vector<ScoredFile> files;  ///< sorted by name
   std::vector<EvaluatedRun> runs;  ///< in evaluate_estimates' order; path = <folder>/<file name>
+  /// The runs of ISO 8608 roads scored as score_road_runs does (without the series kept: all of
+  /// a RoadRunScore), in the runs' order; known from version 3 on.
+  std::vector<RoadRunScore> roads;
+  bool roads_known = false;
+  /// ComfortRun of every run (evaluate_comfort; without series), when scored with comfort
+  /// settings (their fingerprint, comfort_settings_fingerprint; "" = none).
+  std::string comfort_settings;
+  std::vector<ComfortRun> comfort;
 };
+
+/// What score_folder needs to keep the comfort metrics too (evaluate score --comfort-vehicle).
+struct ComfortScoring {
+  const reduced::ReducedModel* model = nullptr;
+  /// seats, vehicle_name, gravity, iri_spacing as the report sets them; estimate_files,
+  /// reference_dir and jobs are score_folder's.
+  ComfortOptions options;
+  std::string fingerprint;  ///< comfort_settings_fingerprint of the model and vehicle files
+};
+
+/// 16 hex digits identifying the comfort metrics' inputs other than the runs: the reduced model
+/// file's and the seats' vehicle file's bytes and the IRI spacing [m]. Throws
+/// std::invalid_argument naming a file it cannot read.
+std::string comfort_settings_fingerprint(const std::string& model_path, const std::string& vehicle_path,
+                                         double iri_spacing);
 
 /// <folder>/scores.tsv
 std::string scores_path(const std::string& estimator_folder);
@@ -69,9 +112,12 @@ std::string scores_path(const std::string& estimator_folder);
 /// The estimate files (*.h5) directly in `folder`, sorted by name, with size and time.
 std::vector<ScoredFile> estimate_files_of(const std::string& folder);
 
-/// Scores the estimate files of `folder` with evaluate_estimates (errors as it), and reads each
-/// filter run's consistency statistics (read_run_consistency; consistency_known set on every run).
-FolderScores score_folder(const std::string& folder, ReferenceSet& references, const EvaluateOptions& options);
+/// Scores the estimate files of `folder` with evaluate_estimates (errors as it), reads each
+/// filter run's consistency statistics (read_run_consistency; consistency_known set on every run),
+/// scores the runs of ISO 8608 roads as score_road_runs, and with `comfort` evaluates their
+/// comfort (evaluate_comfort against references.folder()).
+FolderScores score_folder(const std::string& folder, ReferenceSet& references, const EvaluateOptions& options,
+                          const ComfortScoring* comfort = nullptr);
 
 /// The text of a score file of `scores` (the fingerprints from `references`).
 std::string scores_text(const FolderScores& scores, ReferenceSet& references);
@@ -83,9 +129,39 @@ std::string scores_text(const FolderScores& scores, ReferenceSet& references);
 std::optional<FolderScores> read_scores(const std::string& path, const std::string& folder, ReferenceSet& references,
                                         bool check_fingerprint = true);
 
+/// The score file of `folder` if it is current (see the top of this file: every estimate file
+/// there is one it lists as it is) and of version 1 to 3; nullopt if there is none or it is stale.
+/// Throws like read_scores, and std::invalid_argument if it is of another version and the folder
+/// has no estimate files.
+std::optional<FolderScores> current_scores(const std::string& folder, ReferenceSet& references,
+                                           bool check_fingerprint = true);
+
 /// The runs of one estimator folder: from its score file where it is current (see the top of this
 /// file), else from its estimate files (score_folder).
 FolderScores evaluate_estimator_folder(const std::string& folder, ReferenceSet& references, const EvaluateOptions& options);
+
+/// The estimate files of `dir` in estimate_files_in's order, in groups: the files of each
+/// sub-folder (`folder` = the sub-folder; a sub-folder with a score file and no estimate files
+/// too, `files` empty) and each file directly in `dir` alone (`folder` = ""), sorted by path.
+struct EstimateGroup {
+  std::string folder;
+  std::vector<std::string> files;
+};
+std::vector<EstimateGroup> estimate_groups(const std::string& dir);
+
+/// The random-road scores of the estimator folder `folder` from its current score file (version
+/// 3; the same values in the same order as score_road_runs over its estimate files), or nullopt
+/// if they are to be scored from its estimate files (no score file, or a stale one, or one of
+/// version 1-2 with every file it lists present). Throws std::invalid_argument if neither is
+/// possible: a current score file without them whose estimate files are partly gone.
+std::optional<std::vector<RoadRunScore>> stored_road_scores(const std::string& folder, ReferenceSet& references);
+
+/// The comfort runs of the estimator folder `folder` from its current score file when it holds
+/// them with the settings fingerprint `fingerprint` (the same values in the same order as
+/// evaluate_comfort over its estimate files, without series), or nullopt if they are to be
+/// computed from its estimate files. Throws std::invalid_argument as stored_road_scores.
+std::optional<std::vector<ComfortRun>> stored_comfort(const std::string& folder, ReferenceSet& references,
+                                                      const std::string& fingerprint);
 
 /// evaluate_estimates(estimate_files_in(input)...) for files and folders as `evaluate table` and
 /// the report take them (a file; an estimator folder; a folder of <estimator>/ sub-folders, sorted),

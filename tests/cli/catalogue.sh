@@ -884,6 +884,23 @@ E id=E13 what="evaluate score: a folder without estimate files or estimator fold
   -- "$BIN/evaluate" score sc_e13 --reference ref
 E id=E14 what="evaluate score: a folder of folders of estimator folders (results/perturbation)" file=res/baseline place="holds folders" value=- \
   -- "$BIN/evaluate" score res --reference ref
+# evaluate score's --keep (estimate files that stay with --remove-estimates) and --comfort-vehicle
+# (the comfort metrics too; its vehicle file must have seats); a malformed comfort line (version 3).
+mkdir -p sc_e17 && cp -r res/baseline/imu sc_e17/
+E id=E17 what="evaluate score --keep without --remove-estimates" file=- place="--keep: only with --remove-estimates" value=- \
+  -- "$BIN/evaluate" score sc_e17/imu --reference ref --keep $ID
+E id=E18 what="evaluate score --keep of a run the folder does not have" file=sc_e17/imu place="--keep: no_such_run: no estimate file no_such_run.h5 in" value=- \
+  -- "$BIN/evaluate" score sc_e17/imu --reference ref --remove-estimates --keep no_such_run
+sed '/^seats:/,$d' $V > sc_no_seats.yaml
+E id=E19 what="evaluate score --comfort-vehicle: a vehicle file without seats" file=sc_no_seats.yaml: place="the vehicle file has no seats" value=- \
+  -- "$BIN/evaluate" score sc_e17/imu --reference ref --comfort-vehicle sc_no_seats.yaml --model $M
+[[ $(find sc_e17 -name '*.h5' | wc -l) -gt 0 && ! -e sc_e17/imu/scores.tsv ]] || fail "E17-E19 wrote a score file or removed estimates"
+mkdir -p sc_e20/imu && cp -r res/baseline/imu sc_e20/fresh && "$BIN/evaluate" score sc_e20/fresh --reference ref --remove-estimates >/dev/null \
+  || fail "setup of E20: evaluate score failed"
+{ cat sc_e20/fresh/scores.tsv; printf 'comfort-settings\t0123456789abcdef\ncomfort\t%s.h5\timu\t1\tdriver\t1\t2\n' $ID; } > sc_e20/imu/scores.tsv
+rm -r sc_e20/fresh
+E id=E20 what="score file: a comfort line of 7 fields (one seat needs 17)" file=sc_e20/imu/scores.tsv:7: place="7 fields" value="a comfort line of 1 seats has 17" \
+  -- "${EVT[@]}" sc_e20/imu
 
 # --- 9. open-loop files (HDF5, format ridesense-openloop) and other results read by evaluate ---
 EVR=("$BIN/evaluate" report --reference ref --paper $P)

@@ -476,7 +476,7 @@ TEST_F(ReportTest, ScoreFilesKeepTheFiltersConsistencyStatisticsBitForBit) {
   std::string v1;
   std::istringstream lines(text);
   for (std::string line; std::getline(lines, line);) {
-    if (line == "version\t2") line = "version\t1";
+    if (line == "version\t" + std::to_string(kScoresFormatVersion)) line = "version\t1";
     if (line.rfind("run\t", 0) == 0)
       for (int j = 0; j < 6; ++j) line.erase(line.rfind('\t'));
     v1 += line + "\n";

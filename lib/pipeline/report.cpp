@@ -61,8 +61,8 @@ ReportTable missing_table(std::string key, std::string title, std::string why) {
 
 // ---- Table 6 -------------------------------------------------------------------------------
 
-ReportTable openloop_report_table(const ReportOptions& o, const io::PaperTables& paper, ReferenceSet& refs,
-                   std::map<std::string, std::size_t>* counts) {
+ReportTable openloop_report_table(const ReportOptions& o, const io::PaperTables& paper,
+                                  std::map<std::string, std::size_t>* counts) {
   const std::string key = kTable6Key;
   const std::string title = "Table 6: reduced model against the reference, open loop (all runs)";
   const fs::path dir = fs::path(o.results_dir) / "openloop";
@@ -74,7 +74,19 @@ ReportTable openloop_report_table(const ReportOptions& o, const io::PaperTables&
   std::sort(files.begin(), files.end());
   EvaluateOptions eo;
   eo.jobs = o.jobs;
-  const auto runs = evaluate_openloop(files, refs, eo);
+  // In chunks, each against a reference set of its own released after it: the truth of a few
+  // runs is held at a time (0.6 MB a 5 s run), not that of all 72 (the report's own set serves
+  // the other tables, which read only the root attributes where score files stand for the
+  // estimates). The same runs in the same order; the error thrown is the first bad file's, as in
+  // one call.
+  std::vector<EvaluatedRun> runs;
+  const std::size_t chunk = 4 * static_cast<std::size_t>(std::max(o.jobs, 1));
+  for (std::size_t k = 0; k < files.size(); k += chunk) {
+    ReferenceSet chunk_refs(o.reference_dir);
+    const std::vector<std::string> part(files.begin() + static_cast<std::ptrdiff_t>(k),
+                                        files.begin() + static_cast<std::ptrdiff_t>(std::min(files.size(), k + chunk)));
+    for (auto& r : evaluate_openloop(part, chunk_refs, eo)) runs.push_back(std::move(r));
+  }
   (*counts)[dir.string()] = runs.size();
   return rendered(table6(group_runs(runs, "all").at(0), paper), runs_csv(runs));
 }
@@ -695,7 +707,7 @@ Report build_report(const ReportOptions& o, std::ostream* log) {
   variant.title = "The paper-faithful estimator (tuneq --variant paper), " + vroot.string();
   {
     ReferenceSet& refs = *refs_holder;
-    standard_tables.push_back(timed("Table 6", [&] { return openloop_report_table(o, paper, refs, &report.runs); }));
+    standard_tables.push_back(timed("Table 6", [&] { return openloop_report_table(o, paper, &report.runs); }));
     for (auto& t : tables8_9(o, paper)) standard_tables.push_back(std::move(t));
     VariantTables standard = timed("Tables 10-16, " + results.string(),
                                    [&] { return variant_tables(results, refs, paper, o.jobs, &report, log); });

@@ -166,19 +166,30 @@ FolderScores score_folder(const std::string& folder, ReferenceSet& references, c
   s.files = estimate_files_of(folder);
   std::vector<std::string> paths;
   for (const auto& f : s.files) paths.push_back((fs::path(folder) / f.name).string());
-  s.runs = evaluate_estimates(paths, references, options);
-  // The filter's consistency statistics, kept in the score file (the report's consistency table);
-  // the innovations are the filter's, so a smoothed run has none of its own.
-  parallel_for_each(s.runs.size(), options.jobs, [&](std::size_t k) {
-    EvaluatedRun& r = s.runs[k];
-    if (r.smoother.empty()) r.consistency = read_run_consistency(r.path);
-    r.consistency_known = true;
-  });
-  // The random-road section's scores of the runs of ISO 8608 roads (their files read again).
-  std::vector<std::string> road_files;
-  for (const EvaluatedRun& r : s.runs)
-    if (r.smoother.empty() && r.scenario.road == vehicle::RoadKind::kIso8608) road_files.push_back(r.path);
-  if (!road_files.empty()) s.roads = score_road_runs(road_files, references, options);
+  // In chunks of files, each scored against a reference set of its own released after it: the
+  // truth of a few runs is held at a time (0.6 MB a 5 s run, 2.6 MB a 20 s one), not that of the
+  // whole folder. The same runs in the same order; the error thrown is the first bad file's.
+  const std::size_t chunk = 4 * static_cast<std::size_t>(std::max(options.jobs, 1));
+  for (std::size_t first = 0; first < paths.size(); first += chunk) {
+    ReferenceSet chunk_refs(references.folder());
+    const std::vector<std::string> part(paths.begin() + static_cast<std::ptrdiff_t>(first),
+                                        paths.begin() + static_cast<std::ptrdiff_t>(std::min(paths.size(), first + chunk)));
+    std::vector<EvaluatedRun> runs = evaluate_estimates(part, chunk_refs, options);
+    // The filter's consistency statistics, kept in the score file (the report's consistency
+    // table); the innovations are the filter's, so a smoothed run has none of its own.
+    parallel_for_each(runs.size(), options.jobs, [&](std::size_t k) {
+      EvaluatedRun& r = runs[k];
+      if (r.smoother.empty()) r.consistency = read_run_consistency(r.path);
+      r.consistency_known = true;
+    });
+    // The random-road section's scores of the runs of ISO 8608 roads (their files read again).
+    std::vector<std::string> road_files;
+    for (const EvaluatedRun& r : runs)
+      if (r.smoother.empty() && r.scenario.road == vehicle::RoadKind::kIso8608) road_files.push_back(r.path);
+    if (!road_files.empty())
+      for (RoadRunScore& r : score_road_runs(road_files, chunk_refs, options)) s.roads.push_back(std::move(r));
+    for (EvaluatedRun& r : runs) s.runs.push_back(std::move(r));
+  }
   s.roads_known = true;
   if (comfort) {
     if (!comfort->model) throw std::logic_error("score_folder: comfort scoring without a model");
@@ -336,7 +347,7 @@ std::string scores_text(const FolderScores& scores, ReferenceSet& references) {
     out += "file\t" + f.name + "\t" + std::to_string(f.size) + "\t" + std::to_string(f.mtime_ns) + "\n";
   for (EvaluatedRun r : scores.runs) {
     out += "run\t" + fs::path(r.path).filename().string() + "\t" + r.id + "\t" + r.estimator + "\t" + r.smoother + "\t" +
-           references.get(r.id).fingerprint;
+           references.header(r.id).fingerprint;
     for (const MetricValues* g : value_groups(r))
       for (double v : *g) append_number(v, &out);
     if (!r.consistency_known)

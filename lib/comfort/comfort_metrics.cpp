@@ -1,5 +1,6 @@
 // ISO 2631-1 section 6 metrics and Annex C comfort categories (comfort_metrics.h).
 #include "comfort/comfort_metrics.h"
+#include "comfort/detail_format.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,12 +15,7 @@
 namespace ridesense::comfort {
 namespace {
 
-std::string format_double(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
+using detail::format_double;
 
 void check_signal(const std::vector<double>& a, const char* who) {
   if (a.empty()) throw std::invalid_argument(std::string(who) + ": empty signal");

@@ -1,6 +1,7 @@
 // ISO 2631-1 frequency weightings: analytic H(s) and the frequency-domain application
 // (weighting.h has the equations, the constants and why the FFT route).
 #include "comfort/weighting.h"
+#include "comfort/detail_format.h"
 
 #include <algorithm>
 #include <array>
@@ -31,12 +32,7 @@ cd normalised_quadratic(cd s, double f, double q) {
   return 1.0 + s / (w * q) + s * s / (w * w);
 }
 
-std::string format_double(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
+using detail::format_double;
 
 }  // namespace
 

@@ -1,4 +1,5 @@
 #include "io/paper_tables.h"
+#include "io/detail_text.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -52,9 +53,7 @@ std::string child_path(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;
 }
 
-std::string item_path(const std::string& parent, std::size_t index) {
-  return parent + "[" + std::to_string(index) + "]";
-}
+using detail::item_path;
 
 /// Limits of the document (the shipped file has about 500 nodes, 4 levels). A YAML alias (*name)
 /// stands for its whole anchored subtree, so without them a small file could expand into

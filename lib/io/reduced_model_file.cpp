@@ -1,4 +1,5 @@
 #include "io/reduced_model_file.h"
+#include "io/detail_text.h"
 
 #include <unistd.h>  // fsync
 
@@ -38,7 +39,7 @@ constexpr std::array<const char*, 3> kChassisRows = {"z_CG", "phi", "theta"};
 /// Relative tolerance of the symmetry of inverse_mass_static, against the entry's natural scale
 /// sqrt(|A_ii A_jj|) (>= |A_ij| for a positive definite matrix) so that near-zero couplings of a
 /// badly scaled matrix are judged fairly.
-constexpr double kSymmetryRelTol = 1e-9;
+using detail::kSymmetryRelTol;
 
 /// Minimum number of f* samples: one per coefficient of the full quadratic (least squares).
 constexpr int kMinConstraintSamples = Constraint::kTerms;
@@ -69,29 +70,16 @@ std::string residual_pair(double rms, double max_abs) {
   return "{rms: " + yaml_number(rms) + ", max_abs: " + yaml_number(max_abs) + "}";
 }
 
-bool is_config_hash(const std::string& text) {
-  if (text.size() != 16) return false;
-  for (const char c : text) {
-    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return false;
-  }
-  return true;
-}
+using detail::is_config_hash;
 
 // ---------------------------------------------------------------------------------------------
 // Reading
 
-/// The value of `key` in the map `map` (an invalid node if absent). Only for keys a MapReader of
-/// the same map has already checked (so the key is unique); const access only (SPEC section 11).
-YAML::Node value_of(const YAML::Node& map, const std::string& key) {
-  for (const auto& pair : map) {
-    if (pair.first.IsScalar() && pair.first.Scalar() == key) return pair.second;
-  }
-  return YAML::Node(YAML::NodeType::Undefined);
-}
+using detail::value_of;
 
 /// Reads `format:` and `version:` first, so that a file of another kind is reported as such
 /// rather than as a list of unknown keys.
-void check_header(const YAML::Node& root, const std::string& file) {
+void check_model_header(const YAML::Node& root, const std::string& file) {
   if (!root.IsMap()) {
     Location{file, line_of(root), kDocumentKeyPath}.fail(
         "not a map", describe(root), std::string("a map with format: ") + kReducedModelFormat);
@@ -390,7 +378,7 @@ std::string reduced_model_text(const ReducedModelParameters& p, const FitProvena
 ReducedModelFile read_reduced_model_from_string(const std::string& text,
                                                 const std::string& display_name) {
   const YAML::Node root = parse_yaml(text, display_name);
-  check_header(root, display_name);
+  check_model_header(root, display_name);
   const MapReader doc(root, display_name, "",
                       {"format", "version", "provenance", "gravity_force", "z_static",
                        "inverse_mass_static", "corners"});

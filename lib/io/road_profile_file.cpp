@@ -1,4 +1,5 @@
 #include "io/road_profile_file.h"
+#include "io/detail_text.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -11,12 +12,7 @@
 namespace ridesense::io {
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
+using detail::trim;
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;

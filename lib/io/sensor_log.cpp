@@ -1,6 +1,7 @@
 // Reader and writer of sensor logs in CSV, HDF5 and MATLAB containers (io/sensor_log.h,
 // docs/logs.md).
 #include "io/sensor_log.h"
+#include "io/detail_text.h"
 
 #include <matio.h>
 #include <unistd.h>
@@ -174,12 +175,7 @@ std::string vector_text(const std::array<double, 3>& v) {
   return "[" + number_text(v[0]) + ", " + number_text(v[1]) + ", " + number_text(v[2]) + "]";
 }
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
+using detail::trim;
 
 std::vector<std::string> split(const std::string& line, char separator) {
   std::vector<std::string> out;

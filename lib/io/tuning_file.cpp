@@ -1,4 +1,5 @@
 #include "io/tuning_file.h"
+#include "io/detail_text.h"
 
 #include <unistd.h>  // fsync
 
@@ -37,7 +38,7 @@ using reduced::kStateSize;
 
 /// Relative tolerance of the symmetry of Q, against the entry's natural scale sqrt(|Q_ii Q_jj|)
 /// (>= |Q_ij| for a covariance) so that near-zero couplings of a badly scaled Q are judged fairly.
-constexpr double kSymmetryRelTol = 1e-9;
+using detail::kSymmetryRelTol;
 /// Q may have eigenvalues down to -kSemiDefiniteRelTol max|Q_ij|: the rounding of a sample
 /// covariance of 30 entries and of the eigenvalue computation stays far below it.
 constexpr double kSemiDefiniteRelTol = 1e-12;
@@ -56,25 +57,12 @@ std::vector<std::string> known_measurement_rows() {
 // Text of numbers and strings (the same conventions as reduced_model_file.cpp)
 
 
-bool is_config_hash(const std::string& text) {
-  if (text.size() != 16) return false;
-  for (const char c : text) {
-    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return false;
-  }
-  return true;
-}
+using detail::is_config_hash;
 
 // ---------------------------------------------------------------------------------------------
 // Reading
 
-/// The value of `key` in the map `map` (an invalid node if absent). Only for keys a MapReader of
-/// the same map has already checked (so the key is unique); const access only (SPEC section 11).
-YAML::Node value_of(const YAML::Node& map, const std::string& key) {
-  for (const auto& pair : map) {
-    if (pair.first.IsScalar() && pair.first.Scalar() == key) return pair.second;
-  }
-  return YAML::Node(YAML::NodeType::Undefined);
-}
+using detail::value_of;
 
 /// The sequence at `key` of the map `node` read by `map`: missing or not a sequence is an error
 /// located like MapReader's own. Items are then read with the yaml_reader functions.
@@ -86,13 +74,11 @@ YAML::Node require_sequence(const MapReader& map, const YAML::Node& node, const 
   return sequence;
 }
 
-std::string item_path(const std::string& sequence_path, std::size_t index) {
-  return sequence_path + "[" + std::to_string(index) + "]";
-}
+using detail::item_path;
 
 /// Reads `format:` and `version:` first, so that a file of another kind is reported as such
 /// rather than as a list of unknown keys.
-void check_header(const YAML::Node& root, const std::string& file) {
+void check_tuning_header(const YAML::Node& root, const std::string& file) {
   if (!root.IsMap()) {
     Location{file, line_of(root), kDocumentKeyPath}.fail(
         "not a map", describe(root), std::string("a map with format: ") + kTuningFormat);
@@ -487,7 +473,7 @@ std::string tuning_text(const TuningParameters& p) {
 
 TuningFile read_tuning_from_string(const std::string& text, const std::string& display_name) {
   const YAML::Node root = parse_yaml(text, display_name);
-  check_header(root, display_name);
+  check_tuning_header(root, display_name);
   const MapReader doc(root, display_name, "",
                       {"format", "version", "vehicle_hash", "model_hash", "estimator_variant",
                        "calibration_runs", "process_noise_pairs", "dummies", "initial_covariance",

@@ -1,6 +1,8 @@
 // Small fixed-size linear-algebra aliases used across ridesense.
 #pragma once
 
+#include <limits>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -10,6 +12,9 @@ using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 using VecX = Eigen::VectorXd;
 using MatX = Eigen::MatrixXd;
+
+/// A quiet NaN: the value of what does not apply or was not computed.
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// Standard gravitational acceleration used by default [m/s^2].
 inline constexpr double kStandardGravity = 9.81;

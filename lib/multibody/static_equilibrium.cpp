@@ -9,10 +9,9 @@ namespace {
 
 using Vec7 = Eigen::Matrix<double, 7, 1>;
 using Mat7 = Eigen::Matrix<double, 7, 7>;
-const std::array<vehicle::ContactInput, vehicle::kNumCorners> kFlatRoad{};
 
 bool ride_forces(const VehicleModel& model, VehicleData& data, const GenVec& z, Vec7* q) {
-  if (evaluate(model, data, z, GenVec::Zero(), kFlatRoad) != EvaluationStatus::kOk) return false;
+  if (evaluate(model, data, z, GenVec::Zero(), vehicle::kFlatRoad) != EvaluationStatus::kOk) return false;
   for (int k = 0; k < 7; ++k) (*q)[k] = data.force_total[kRideCoordinates[k]];
   return true;
 }

@@ -16,7 +16,6 @@ using I = CornerIndex;
 /// enough that the warm start is always in Newton's basin of the design assembly branch.
 constexpr double kMaxContinuationStep = 0.01;
 
-const std::array<vehicle::ContactInput, vehicle::kNumCorners> kFlatRoad{};
 
 std::string travel_context(int corner, double travel) {
   char buffer[96];
@@ -59,7 +58,7 @@ class CornerTraveller {
   void run(double travel, double target, EvaluationLevel level) {
     GenVec z = eq_.z;
     z[Coord::wheel_z(corner_)] += travel;
-    const EvaluationStatus status = evaluate(model_, data_, z, GenVec::Zero(), kFlatRoad, level);
+    const EvaluationStatus status = evaluate(model_, data_, z, GenVec::Zero(), vehicle::kFlatRoad, level);
     if (status != EvaluationStatus::kOk) {
       std::string message = "sweep_corner_travel: " + travel_context(corner_, travel);
       if (travel != target) {
@@ -122,7 +121,7 @@ std::vector<CornerTravelPoint> sweep_corner_travel(const VehicleModel& model,
   // The static pose itself: the warm start for both directions and the reference of the shifts.
   VehicleData data_at_eq(model);
   const EvaluationStatus status =
-      evaluate(model, data_at_eq, eq.z, GenVec::Zero(), kFlatRoad, EvaluationLevel::kPosition);
+      evaluate(model, data_at_eq, eq.z, GenVec::Zero(), vehicle::kFlatRoad, EvaluationLevel::kPosition);
   if (status != EvaluationStatus::kOk)
     throw std::runtime_error("sweep_corner_travel: " + travel_context(corner, 0.0) + ": " +
                              to_string(status) + " at the static equilibrium");

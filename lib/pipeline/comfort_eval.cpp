@@ -18,12 +18,12 @@
 #include "pipeline/evaluate.h"
 #include "pipeline/parallel_for.h"
 #include "reduced/ride_state.h"
+#include "math/types.h"
 
 namespace ridesense::pipeline {
 namespace {
 
 using reduced::StateIndex;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// The chassis motion at each sample, and the two front contact heights (the tracks' profiles).
 struct Motion {

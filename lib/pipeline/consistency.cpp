@@ -8,11 +8,11 @@
 #include "fileio/hdf5_file.h"
 #include "math/demand.h"
 #include "pipeline/estimation.h"
+#include "math/types.h"
 
 namespace ridesense::pipeline {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kGammaEps = 1e-16;  // relative size of the last series / fraction term
 constexpr double kTiny = 1e-300;     // Lentz's guard against a zero denominator
 

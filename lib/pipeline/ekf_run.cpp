@@ -21,12 +21,12 @@
 #include "io/reference_file.h"
 #include "pipeline/output_error.h"
 #include "pipeline/tables.h"
+#include "math/types.h"
 
 namespace ridesense::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 bool same_provenance(const EstimateProvenance& a, const EstimateProvenance& b) {
   return a.scenario_id == b.scenario_id && a.estimator == b.estimator &&

@@ -14,6 +14,7 @@
 #include "math/demand.h"
 #include "pipeline/generate.h"
 #include "pipeline/parallel_for.h"
+#include "math/types.h"
 
 namespace ridesense::pipeline {
 namespace {
@@ -21,7 +22,6 @@ namespace {
 namespace fs = std::filesystem;
 using reduced::StateIndex;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct MetricInfo {
   const char* key;

@@ -121,7 +121,7 @@ const std::string& plain_field(const std::string& text, const char* what) {
   return text;
 }
 
-std::string file_bytes(const std::string& path) {
+std::string file_bytes_or_throw(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path + ": cannot read the file");
   std::ostringstream text;
@@ -135,8 +135,8 @@ std::string comfort_settings_fingerprint(const std::string& model_path, const st
                                          double iri_spacing) {
   char spacing[40];
   std::snprintf(spacing, sizeof spacing, "%.17g", iri_spacing);
-  return io::config_hash("model " + io::config_hash(file_bytes(model_path)) + "\nvehicle " +
-                         io::config_hash(file_bytes(vehicle_path)) + "\niri_spacing " + spacing + "\n");
+  return io::config_hash("model " + io::config_hash(file_bytes_or_throw(model_path)) + "\nvehicle " +
+                         io::config_hash(file_bytes_or_throw(vehicle_path)) + "\niri_spacing " + spacing + "\n");
 }
 
 std::string scores_path(const std::string& estimator_folder) {

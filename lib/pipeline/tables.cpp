@@ -1,4 +1,5 @@
 #include "pipeline/tables.h"
+#include "math/types.h"
 
 #include <cmath>
 #include <limits>
@@ -14,7 +15,6 @@ using evaluation::Table;
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 const std::vector<std::string> kEstimators = {"imu", "imu+deflection"};
 

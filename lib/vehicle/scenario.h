@@ -11,6 +11,7 @@
 // z_r = h_track(x), dz_r/dt = v dh/dx.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -68,6 +69,10 @@ struct ContactInput {
   double height = 0.0;  ///< z_r [m]
   double rate = 0.0;    ///< dz_r/dt [m/s]
 };
+
+/// Every corner's contact at height 0 and at rest (a flat road): the input of the static
+/// equilibrium and of the kinematic sweeps. Indexed by corner (FL FR RL RR).
+inline constexpr std::array<ContactInput, 4> kFlatRoad{};
 
 /// Road input of one scenario for a vehicle of the given design wheelbase [m].
 class RoadInput {

@@ -1135,6 +1135,7 @@ E id=X13 what="fuzz.sh --targets foo" file=- place="unknown target" value="'foo'
 E id=X14 what="fuzz.sh unknown argument" file=- place=--bogus value=- -- "$SCRIPTS/fuzz.sh" --bogus
 E id=X15 what="fuzz.sh --jobs without a value" file=- place=--jobs value=- -- "$SCRIPTS/fuzz.sh" --no-build --jobs
 E id=X16 what="bench_mbsim.sh with BUILD_DIR missing" prefix="bench_mbsim: " file="$A/no_such_folder" place=BUILD_DIR value=- -- env BUILD_DIR="$A/no_such_folder" "$SCRIPTS/bench_mbsim.sh"
+E id=X47 what="bench_report.sh with RESULTS missing" prefix="bench_report: " file=- place="RESULTS=$A/no_such_folder: no such folder" value=- -- env RESULTS="$A/no_such_folder" EVALUATE="$BIN/evaluate" "$SCRIPTS/bench_report.sh"
 PLOTS=(needs=plots out=out/plots)
 E id=X17 "${PLOTS[@]}" what="plot_run.py: truncated reference" prefix="plot_run: " file=h/r_truncated/$ID.h5 place="cannot read as HDF5" value="eof = 300000" \
   -- "$PY" "$SCRIPTS/plot_run.py" h/r_truncated/$ID.h5 -o out/plots/x.png

@@ -111,14 +111,35 @@ stage generate "${mbsim}" generate --vehicle configs/vehicle.yaml --sensors conf
   --scenarios scenarios/paper.yaml --out data/reference --jobs "${jobs}" "${force[@]}"
 stage summary "${mbsim}" summary data/reference
 mkdir -p results/openloop models
-stage fit build/apps/fitmodel fit --vehicle configs/vehicle.yaml --out models/reduced.yaml \
-  --samples results/fit/samples.csv
+# keep_if_unchanged <file>: <file>.new replaces <file> only if it differs. The model and the
+# tunings are deterministic (the same inputs give the same bytes), so an unchanged one keeps its
+# modification time, and the stages after it that compare times (scored_ekf_run) skip.
+keep_if_unchanged() {
+  if cmp -s "$1.new" "$1"; then
+    rm -f "$1.new"
+    echo "$1: unchanged (its time kept)"
+  else
+    mv -f "$1.new" "$1"
+  fi
+}
+fit() {
+  build/apps/fitmodel fit --vehicle configs/vehicle.yaml --out models/reduced.yaml.new \
+    --samples results/fit/samples.csv || { rm -f models/reduced.yaml.new; return 1; }
+  keep_if_unchanged models/reduced.yaml
+}
+stage fit fit
 stage openloop bash -c "build/apps/fitmodel openloop --model models/reduced.yaml --vehicle configs/vehicle.yaml \
   --data data/reference --out results/openloop --jobs ${jobs} > results/openloop/stdout.txt"
-stage tuneq build/apps/tuneq --model models/reduced.yaml --sensors configs/sensors.yaml \
-  --data data/reference --out models/tuning.yaml --jobs "${jobs}"
-stage tuneq-paper build/apps/tuneq --model models/reduced.yaml --sensors configs/sensors.yaml \
-  --data data/reference --variant paper --out models/tuning_paper.yaml --jobs "${jobs}"
+# tuneq <out> <tuneq flags>: the tuning into <out>.new, then keep_if_unchanged <out>.
+tuneq() {
+  local out=$1
+  shift
+  build/apps/tuneq --model models/reduced.yaml --sensors configs/sensors.yaml --data data/reference \
+    --jobs "${jobs}" "$@" --out "${out}.new" || { rm -f "${out}.new"; return 1; }
+  keep_if_unchanged "${out}"
+}
+stage tuneq tuneq models/tuning.yaml
+stage tuneq-paper tuneq models/tuning_paper.yaml --variant paper
 filter_force=()
 ((${#force[@]})) && filter_force=(--force)
 # ekf_run <reference folder> <tuning> <out> <stdout file> [ekf-run flags]: both estimators over a
@@ -136,8 +157,9 @@ ekf_run() {
 # comfort metrics too; --keep <ids>: the estimate files the figures plot stay); keep_ids, those
 # ids; score_inputs, more files the scores depend on (the seats' vehicle file). Skipped (without
 # --force) while both score files are newer than the tuning, the model, the two tools, those
-# inputs and every reference file, and the kept estimate files are there; a stopped run is still
-# listed (ekf-run's FAILED lines) and the others scored.
+# inputs and every reference file (fit and tuneq keep the time of an unchanged model or tuning),
+# and the kept estimate files are there; a stopped run is still listed (ekf-run's FAILED lines)
+# and the others scored.
 scored_ekf_run() {
   local ref="$1" tuning="$2" out="$3" status=0 e oldest="" id
   if ((!${#force[@]})); then
@@ -148,8 +170,11 @@ scored_ekf_run() {
       done
       [[ -z "${oldest}" || "${out}/${e}/scores.tsv" -ot "${oldest}" ]] && oldest="${out}/${e}/scores.tsv"
     done
+    # The reference files, not their folder: mbsim generate touches the folder (its lock) even
+    # when it skips every run.
     if [[ -n "${oldest}" && -z "$(find "${tuning}" models/reduced.yaml build/apps/ekf-run build/apps/evaluate \
-          ${score_inputs[@]+"${score_inputs[@]}"} "${ref}" -newer "${oldest}" -print -quit)" ]]; then
+          ${score_inputs[@]+"${score_inputs[@]}"} -newer "${oldest}" -print -quit)" &&
+          -z "$(find "${ref}" -maxdepth 1 -name '*.h5' -newer "${oldest}" -print -quit)" ]]; then
       echo "${out}: its score files are newer than the tuning, the model, the tools and the reference files: skipped"
       return 0
     fi

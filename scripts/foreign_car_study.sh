@@ -16,10 +16,19 @@ ref=${1:-data/reference}
 baseline=${2:-results/baseline}
 out=${3:-results/foreign}
 logs=${LOGS_DIR:-data/logs/$(basename "$out")}
+# The logs (712 CSV files, 101 MB for the whole study) are removed at the end when this script made
+# their folder (it marks it with a file .temporary; a rerun after an interrupted one finishes the
+# folder and removes it): the study's outputs are its tables, and a rerun exports the logs again
+# (about 35 s of its ~130 s). KEEP_LOGS=1 keeps them, and a folder that was there before is kept
+# (a rerun then reuses its logs).
+if [[ ! -d $logs ]]; then
+  mkdir -p "$logs"
+  : > "$logs/.temporary"
+fi
 bin=${BIN:-build/apps}
 jobs=${JOBS:-$(nproc)}
 # The estimate files are removed once scored (1.2 MB per 5 s run and estimator: 2.5 GB for the
-# whole study); KEEP_ESTIMATES=1 keeps them (for plots). The logs are kept (a rerun reuses them).
+# whole study); KEEP_ESTIMATES=1 keeps them (for plots).
 keep=${KEEP_ESTIMATES:-0}
 drop() { [[ $keep == 1 ]] || rm -rf "$@"; }
 lead_in=0.9        # s: the paper's runs reach the obstacle at 1.0 s
@@ -134,4 +143,8 @@ if [[ -d $random_ref && -d $random_base ]]; then
     "ISO 8608 roads: foreign-car logs against ideal 100 Hz logs at the CG" >> "$summary.tmp"
 fi
 mv "$summary.tmp" "$summary"
+if [[ -f $logs/.temporary && ${KEEP_LOGS:-0} != 1 ]]; then
+  rm -rf "$logs"
+  rmdir "$(dirname "$logs")" 2> /dev/null || true
+fi
 cat "$summary"

@@ -242,14 +242,15 @@ FolderScores evaluate_estimator_folder(const std::string& folder, ReferenceSet& 
 
 namespace {
 
-/// The paths of the estimate files of `folder` (sorted), and the error for metrics that a score
-/// file of `folder` lacks while files it lists are gone.
+/// The paths of the estimate files of `folder` (sorted).
 std::vector<std::string> present_paths(const std::string& folder) {
   std::vector<std::string> paths;
   for (const ScoredFile& f : estimate_files_of(folder)) paths.push_back((fs::path(folder) / f.name).string());
   return paths;
 }
 
+/// Throws the error for metrics that the current score file `scored` of `folder` lacks (`what`)
+/// while some of the files it lists are gone (`present` are there), saying what to re-run (`how`).
 void require_all_present(const std::optional<FolderScores>& scored, const std::string& folder, std::size_t present,
                          const std::string& what, const std::string& how) {
   if (!scored || scored->files.size() <= present) return;
